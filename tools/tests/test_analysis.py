@@ -1,4 +1,6 @@
-"""Tests of tools.analysis (fig2, series_csv) on a synthetic run file with known values."""
+"""Tests of tools.analysis.fig2 and series_csv on a small synthetic run file with known values."""
+import contextlib
+import io
 import os
 import pathlib
 import sys
@@ -10,6 +12,8 @@ import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2]))
 from tools.analysis import fig2  # noqa: E402
+from tools.analysis.analyse import analyse  # noqa: E402
+from tools.analysis.runfile import load_run  # noqa: E402
 
 
 def synthetic(path, n=200, sensors=5):
@@ -26,13 +30,17 @@ class Fig2(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             run = os.path.join(d, "run.h5")
             synthetic(run)
-            t, mean, mu = fig2.load(run)
-            self.assertAlmostEqual(t[10], 10.0)                  # ms
-            self.assertAlmostEqual(mean["upper"][0], 0.3e-3)     # mm/ms
-            self.assertAlmostEqual(mean["lower"][0], 0.2e-3)     # mean of the linspace
-            self.assertAlmostEqual(mu.max(), 0.59)
+            a = analyse(load_run(run, required=fig2.FIG2_DATASETS))
+            self.assertEqual(a.window_source, "first sample (no stages, no [fault])")
+            self.assertAlmostEqual(a.t[10], 10e-3)                    # s
+            self.assertAlmostEqual(a.mean_vx["upper"][0], 0.3e-3)     # m/s, which is mm/ms
+            self.assertAlmostEqual(a.mean_vx["lower"][0], 0.2e-3)     # mean of the linspace
+            self.assertAlmostEqual(a.mu.max(), 0.59)
+            self.assertEqual(len(a.slips), 3)                          # sawtooth of period 50
+            self.assertAlmostEqual(a.values["slope"], 10.0)            # 0.01 per ms
             out = os.path.join(d, "fig2.png")
-            self.assertEqual(fig2.main([run, "-o", out]), 0)
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.assertEqual(fig2.main([run, "-o", out]), 0)
             with open(out, "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
@@ -41,12 +49,9 @@ class Fig2(unittest.TestCase):
             run = os.path.join(d, "plain.h5")
             with h5py.File(run, "w") as f:
                 f["time"] = np.zeros(3)
-            self.assertEqual(fig2.main([run, "-o", os.path.join(d, "x.png")]), 2)
-            self.assertEqual(fig2.main([os.path.join(d, "missing.h5")]), 2)
-
-
-if __name__ == "__main__":
-    unittest.main()
+            with contextlib.redirect_stderr(io.StringIO()):
+                self.assertEqual(fig2.main([run, "-o", os.path.join(d, "x.png")]), 2)
+                self.assertEqual(fig2.main([os.path.join(d, "missing.h5")]), 2)
 
 
 class SeriesCsv(unittest.TestCase):
@@ -63,3 +68,7 @@ class SeriesCsv(unittest.TestCase):
             self.assertEqual(len(lines), 1 + 4)
             self.assertEqual(lines[2], "0.05,0.1")
             self.assertEqual(series_csv.main([run, "/sensors/upper/vx", "-o", out]), 2)  # not scalar
+
+
+if __name__ == "__main__":
+    unittest.main()
