@@ -61,6 +61,14 @@ struct Gravity {
   bool active() const { return gx != 0.0 || gy != 0.0; }
 };
 
+// Mass-proportional drag f = -rate m v on every node (consolidation aid: a [[stage]] drag). Its
+// work is counted with the external work. `present`: some stage uses it, so the loads system
+// computes it (rate 0 in the other stages adds exactly nothing).
+struct Drag {
+  double rate = 0.0;  // 1/s, the current stage's
+  bool present = false;
+};
+
 // Named sets on the meshes, in world node indices; edges as (a, b) pairs.
 struct NamedSets {
   std::map<std::string, std::vector<std::int32_t>> nodes;
@@ -123,6 +131,7 @@ struct World {
   ConstraintTable constraints;
   TractionTable tractions;
   Gravity gravity;
+  Drag drag;
   NamedSets sets;
   PlaneMode plane = PlaneMode::Strain;
   Clock clock;

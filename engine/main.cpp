@@ -68,7 +68,7 @@ void print_check(const Simulation& sim, bool json) {
         << f.teeth_lower << ", \"sensors_upper\": " << f.sensors_upper
         << ", \"sensors_lower\": " << f.sensors_lower << ", \"plate_width\": " << f.plate_width
         << ", \"plate_height\": " << f.plate_height << ", \"packing_fraction\": "
-        << f.packing_fraction << "},\n";
+        << f.packing_fraction << ", \"foam_height\": " << f.foam_height << "},\n";
     }
     o << "  \"steps\": " << sim.planned_steps() << ",\n  \"end_time\": "
       << static_cast<double>(sim.planned_steps()) * b.dt << "\n}\n";
@@ -98,7 +98,8 @@ void print_check(const Simulation& sim, bool json) {
               << " large), packing fraction " << f.packing_fraction << "\n  plates "
               << f.plate_width << " x " << f.plate_height << " m, teeth " << f.teeth_upper
               << " upper / " << f.teeth_lower << " lower, sensors " << f.sensors_upper
-              << " upper / " << f.sensors_lower << " lower\n";
+              << " upper / " << f.sensors_lower << " lower, foam blocks " << f.foam_height
+              << " m tall\n";
   }
   std::cout << "systems\n";
   for (const auto& c : sim.choices())

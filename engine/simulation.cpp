@@ -38,10 +38,11 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
   if (needs_loads(w)) {
     systems_.push_back(std::make_unique<Loads>(w));
     channels.push_back(ForceChannel::External);
-    choices_.push_back({"loads", true, w.gravity.active() ? "the scene has gravity"
-                                                          : "the scene has tractions"});
+    choices_.push_back({"loads", true, w.gravity.active()        ? "the scene has gravity"
+                                       : w.tractions.size() > 0 ? "the scene has tractions"
+                                                                : "a [[stage]] has drag"});
   } else {
-    choices_.push_back({"loads", false, "no gravity and no tractions"});
+    choices_.push_back({"loads", false, "no gravity, tractions or stage drag"});
   }
   if (w.elements.size() > 0) {
     auto f = std::make_unique<InternalForce>(w, spec.output.energy);
@@ -147,6 +148,7 @@ void Simulation::begin_stage(std::size_t s, double t) {
   auto& tr = w.tractions;
   for (std::size_t k = 0; k < tr.size(); ++k)
     if (tr.stage[k] == static_cast<std::int32_t>(s)) tr.start[k] = t;
+  w.drag.rate = built_.stages[s].drag;
   spdlog::info("stage '{}' begins at t = {:.6g} s (step {})", built_.stages[s].name, t, w.clock.step);
 }
 

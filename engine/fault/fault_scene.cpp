@@ -82,15 +82,6 @@ FaultSummary expand_fault(SceneSpec& spec) {
   spec.bodies.push_back(generated("upper_bar", "bars", f.bar_material, bar, 0, upper_edge + h, 0, f.line));
   if (lower->markers.empty()) throw InputError(at + ": the plates hold no tooth");
   const double teeth_x0 = lower->markers.front()[0] - rt, teeth_x1 = lower->markers.back()[0] + rt;
-  const double foam_w = teeth_x0 - gap, foam_h = upper_edge - 2 * gap;
-  if (!(foam_w > 0 && w - teeth_x1 - gap > 0))
-    throw InputError(at + ": gouge_length leaves no room for the foam blocks at the gouge ends");
-  const double foam_size = std::min(2 * f.plate_element_teeth, 0.2 * foam_w);
-  auto foam_l = std::make_shared<MeshData>(mesh_rectangle(0, 0, foam_w, foam_h, foam_size));
-  auto foam_r = std::make_shared<MeshData>(mesh_rectangle(0, 0, w - teeth_x1 - gap, foam_h, foam_size));
-  spec.bodies.push_back(generated("foam_left", "foam", f.foam_material, foam_l, 0, gap, 0, f.line));
-  spec.bodies.push_back(generated("foam_right", "foam", f.foam_material, foam_r, teeth_x1 + gap, gap, 0, f.line));
-
   PackingSpec ps;
   ps.count = f.particles;
   ps.diameter_small = f.particle_diameters[0];
@@ -109,6 +100,26 @@ FaultSummary expand_fault(SceneSpec& spec) {
   } catch (const InputError& e) {
     throw InputError(at + ": " + e.what());
   }
+  // Foam height: by default a little under the consolidated gouge, whose plate-to-plate
+  // distance is the disks' area over a packing fraction of 0.9 (denser than a sheared gouge
+  // gets: 0.85 measured) per unit length between the foam blocks, plus the teeth of both rows
+  // (pi rt^2 per tooth period). The foam then confines the gouge ends without carrying P.
+  const double period = f.tooth_diameter + f.tooth_gap;
+  double disks = 0;
+  for (const double r : pack.radius) disks += std::numbers::pi * r * r;
+  const double consolidated = disks / (0.9 * (teeth_x1 - teeth_x0)) +
+                              std::numbers::pi * rt * rt / period;
+  const double foam_h = std::min(upper_edge, f.foam_height.value_or(consolidated)) - 2 * gap;
+  const double foam_w = teeth_x0 - gap;
+  sum.foam_height = foam_h;
+  if (!(foam_w > 0 && w - teeth_x1 - gap > 0))
+    throw InputError(at + ": gouge_length leaves no room for the foam blocks at the gouge ends");
+  const double foam_size = std::min(2 * f.plate_element_teeth, 0.2 * foam_w);
+  auto foam_l = std::make_shared<MeshData>(mesh_rectangle(0, 0, foam_w, foam_h, foam_size));
+  auto foam_r = std::make_shared<MeshData>(mesh_rectangle(0, 0, w - teeth_x1 - gap, foam_h, foam_size));
+  spec.bodies.push_back(generated("foam_left", "foam", f.foam_material, foam_l, 0, gap, 0, f.line));
+  spec.bodies.push_back(generated("foam_right", "foam", f.foam_material, foam_r, teeth_x1 + gap, gap, 0, f.line));
+
   // One template mesh per diameter, placed by translation and a seeded random rotation.
   auto small = std::make_shared<MeshData>(mesh_disk(0, 0, 0.5 * ps.diameter_small, f.particle_element));
   auto large = std::make_shared<MeshData>(mesh_disk(0, 0, 0.5 * ps.diameter_large, f.particle_element));
@@ -131,8 +142,9 @@ FaultSummary expand_fault(SceneSpec& spec) {
     // Loaded: the particles press on the lower plate with P over the gouge length, within
     // 10 % (the foam at the ends takes a share).
     spec.stages.push_back({"consolidation", std::max(f.shear_start, f.load_ramp), true, 1e-3,
-                           f.load_ramp, "lower", f.normal_load * f.gouge_length, 0.1, f.line});
-    spec.stages.push_back({"shearing", 1e30, false, 1e-3, 0.0, "", 0.0, 0.05, f.line});
+                           f.load_ramp, "lower", f.normal_load * f.gouge_length, 0.1,
+                           f.consolidation_drag, f.line});
+    spec.stages.push_back({"shearing", 1e30, false, 1e-3, 0.0, "", 0.0, 0.05, 0.0, f.line});
   }
   spec.constraints.push_back(
       {"upper_bar", "top", f.shear_velocity, 0.0, f.shear_ramp, 0.0, "shearing", f.line});

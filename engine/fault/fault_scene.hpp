@@ -15,6 +15,7 @@ struct FaultSummary {
   double plate_width = 0, plate_height = 0;  // m
   double gouge_height = 0;                   // m, of the packing region (before consolidation)
   double packing_fraction = 0;               // disk area / packing region area
+  double foam_height = 0;                    // m, of the foam blocks at the gouge ends
 };
 
 // Appends the generated entities to `spec` (the [fault] geometry: plates from x = 0 to the

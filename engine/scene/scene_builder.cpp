@@ -197,6 +197,7 @@ BuiltScene build_scene(const SceneSpec& scene) {
   out.stages = spec.stages;
   out.world = std::make_unique<World>();
   World& w = *out.world;
+  for (const auto& st : spec.stages) w.drag.present = w.drag.present || st.drag > 0;
   w.plane = spec.model.plane;
   for (const auto& m : spec.materials)
     w.materials.items.push_back({m.name, m.density, m.young, m.poisson, m.damping_ratio});
@@ -392,6 +393,11 @@ BuiltScene build_scene(const SceneSpec& scene) {
   } else {
     bud.dt = spec.run.dt_safety * bud.limit;
   }
+  for (const auto& st : spec.stages)
+    if (st.drag * bud.dt > 1.0)  // explicit drag is stable for rate dt < 2; keep a margin
+      throw InputError(spec.path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
+                       "': drag = " + std::to_string(st.drag) + " 1/s times dt = " +
+                       std::to_string(bud.dt) + " s is above 1 (unstable); lower the drag");
   w.clock.dt = bud.dt;
   if (spec.run.steps) {
     out.steps = *spec.run.steps;

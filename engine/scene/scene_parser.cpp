@@ -30,7 +30,7 @@
 //   [[sensors]]    name* (unique), body*, points* = [[x, y], ...] (lengths)
 //   [fault]        the paper's fault model generator (see FaultSpec and scenarios/README.md)
 //   [[stage]]      name* (unique), duration* (time > 0), settle (bool), settle_ratio (0 < r < 1,
-//                  1e-3), min_duration (time >= 0); [[constraint]] and [[traction]] take
+//                  1e-3), min_duration (time >= 0), drag (rate >= 0, 1/s, 0); [[constraint]] and [[traction]] take
 //                  stage = "name" (a [[stage]]) to start with that stage
 // Overrides "section.key=value" / "section.NAME-or-INDEX.key=value" edit the TOML tree first.
 #include <algorithm>
@@ -578,7 +578,8 @@ void read_fault(const Entry& e, FaultSpec& f) {
                 "gouge_height", "particles", "particle_diameters", "large_fraction",
                 "particle_element", "min_gap", "seed", "sensor_margin", "normal_load",
                 "shear_velocity", "load_ramp", "shear_start", "shear_ramp", "particle_material",
-                "plate_material", "bar_material", "foam_material", "bar_friction"});
+                "plate_material", "bar_material", "foam_material", "bar_friction",
+                "consolidation_drag", "foam_height"});
   f.line = e.line();
   auto positive = [&](std::string_view key, double& v, Dimension dim) {
     v = e.quantity(key, dim, v);
@@ -629,6 +630,12 @@ void read_fault(const Entry& e, FaultSpec& f) {
   e.check(f.shear_start >= 0, "shear_start", "must be >= 0");
   f.shear_ramp = e.quantity("shear_ramp", kTime, f.shear_ramp);
   e.check(f.shear_ramp >= 0, "shear_ramp", "must be >= 0");
+  f.consolidation_drag = e.quantity("consolidation_drag", kAngularVelocity, f.consolidation_drag);
+  e.check(f.consolidation_drag >= 0, "consolidation_drag", "must be >= 0 (1/s)");
+  if (e.has("foam_height")) {
+    f.foam_height = e.quantity("foam_height", kLength, 0.0);
+    e.check(*f.foam_height > 0, "foam_height", "must be > 0");
+  }
   f.particle_material = e.string("particle_material").value_or(f.particle_material);
   f.plate_material = e.string("plate_material").value_or(f.plate_material);
   f.bar_material = e.string("bar_material").value_or(f.bar_material);
@@ -639,7 +646,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
 
 StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {
   e.check_keys("[[stage]]", {"name", "duration", "settle", "settle_ratio", "min_duration",
-                             "interface", "normal_force", "force_tolerance"});
+                             "interface", "normal_force", "force_tolerance", "drag"});
   StageSpec st;
   st.line = e.line();
   st.name = entry_name(e, "stage", seen);
@@ -659,6 +666,8 @@ StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {
   st.force_tolerance = e.quantity("force_tolerance", kDimensionless, st.force_tolerance);
   e.check(st.force_tolerance > 0 && st.force_tolerance < 1, "force_tolerance",
           "must satisfy 0 < force_tolerance < 1");
+  st.drag = e.quantity("drag", kAngularVelocity, 0.0);
+  e.check(st.drag >= 0, "drag", "must be >= 0 (1/s)");
   return st;
 }
 

@@ -103,6 +103,7 @@ struct StageSpec {
   std::string interface;
   double normal_force = 0;
   double force_tolerance = 0.05;
+  double drag = 0;            // 1/s, mass-proportional drag on every node during the stage
   int line = 0;
 };
 
@@ -161,6 +162,10 @@ struct FaultSpec {
   double load_ramp = 20e-3;                            // s: P ramps up (consolidation)
   double shear_start = 40e-3;                          // s: the top bar starts at V
   double shear_ramp = 1e-3;                            // s
+  double consolidation_drag = 0;                       // 1/s: drag of the consolidation stage
+  // m; default: a little under the consolidated gouge (the disks at packing fraction 0.9
+  // plus the teeth), so the foam confines the gouge ends without carrying the load P.
+  std::optional<double> foam_height;
   std::string particle_material = "particle", plate_material = "plate";
   std::string bar_material = "bar", foam_material = "foam";
   double bar_friction = 10.0;  // the bars are attached: a contact that does not slide

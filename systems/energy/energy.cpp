@@ -31,8 +31,10 @@ void Energy::run(const StepContext& ctx) {
   std::vector<const Vec2Column*> cols;
   for (auto c : channels_) cols.push_back(&w.nodes.channel(c));
   const bool has_work = !w.nodes.work.empty();
-  const auto sums = block_sum<2>(w.nodes.size(), [&](std::size_t b, std::size_t e) {
-    double ke = 0.0, work = 0.0;
+  const auto& ext = w.nodes.channel(ForceChannel::External);
+  const bool has_ext = has_work && ext.allocated();
+  const auto sums = block_sum<3>(w.nodes.size(), [&](std::size_t b, std::size_t e) {
+    double ke = 0.0, work = 0.0, half = 0.0;
     for (std::size_t i = b; i < e; ++i) {
       double fx = 0.0, fy = 0.0;
       for (const auto* col : cols) {
@@ -46,9 +48,15 @@ void Energy::run(const StepContext& ctx) {
       const double vy1 = v.y[i] + dt * fy * im[i];
       ke += 0.5 * m[i] * (v.x[i] * vx1 + v.y[i] * vy1);
       if (has_work) work += w.nodes.work[i];
+      if (has_ext) half += ext.x[i] * v.x[i] + ext.y[i] * v.y[i];
     }
-    return std::array<double, 2>{ke, work};
+    return std::array<double, 3>{ke, work, half};
   });
+  // The kinetic energy above already contains half of this step's push by the loads
+  // (v_{n+1/2} is predicted with f_n), so the work counts it too: 1/2 dt f_ext,n . v_{n-1/2}.
+  // Without it the balance misses the boundary terms of the summed work, O(dt f v), which
+  // matter for velocity-dependent loads such as a stage's drag.
+  double half = sums[2];
   double ke = sums[0];
   // Prescribed components: v_{n+1/2} is the prescribed velocity at t_n + dt/2.
   const auto& c = w.constraints;
@@ -60,6 +68,7 @@ void Energy::run(const StepContext& ctx) {
     const double vfree = vold + dt * f * im[i];
     const double req = c.velocity(k, ctx.time + 0.5 * dt);
     ke += 0.5 * m[i] * vold * (req - vfree);
+    if (has_ext) half -= (c.component[k] == 0 ? ext.x[i] : ext.y[i]) * vold;  // prescribed: none
   }
   double viscous = 0.0;
   if (!w.elements.dissipated.empty()) {
@@ -73,12 +82,12 @@ void Energy::run(const StepContext& ctx) {
   auto& en = w.energy;
   en.kinetic = ke;
   en.strain = total_strain_energy(w);
-  en.external_work = sums[1];
+  en.external_work = sums[1] + 0.5 * dt * half;
   en.viscous = viscous;
   en.contact = w.pairs.size() > 0 ? total_contact_energy(w) : 0.0;
   en.friction = w.contact.friction_dissipated;
   en.sampled_step = ctx.step;
-  if (std::isnan(en.initial_total)) en.initial_total = en.total();
+  if (std::isnan(en.initial_total)) en.initial_total = en.total() - en.external_work;
 }
 
 }  // namespace gouge

@@ -1,5 +1,5 @@
-// Loads: gravity and boundary tractions or pressures, optionally ramped in time, written to
-// node.force_external. Prescribed velocities are constraints, applied by Integration.
+// Loads: gravity, the stage's mass-proportional drag (-rate m v_{n-1/2}, explicit) and boundary
+// tractions or pressures, optionally ramped in time, written to node.force_external. Prescribed velocities are constraints, applied by Integration.
 #pragma once
 #include "components/world.hpp"
 #include "systems/system.hpp"
@@ -19,6 +19,8 @@ class Loads final : public System {
   World& world_;
 };
 
-inline bool needs_loads(const World& w) { return w.gravity.active() || w.tractions.size() > 0; }
+inline bool needs_loads(const World& w) {
+  return w.gravity.active() || w.tractions.size() > 0 || w.drag.present;
+}
 
 }  // namespace gouge

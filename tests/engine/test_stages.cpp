@@ -100,3 +100,62 @@ TEST_SUITE("engine") {
                          doctest::Contains("unknown interface 'top'"), InputError);
   }
 }
+
+namespace {
+// A free block moving at 1 m/s; a 10 ms "drag" stage (rate 100 1/s) then a 10 ms free stage.
+const std::string kDragScene = R"(
+[run]
+end_time = "1 s"
+[[material]]
+name = "m"
+density = 1000
+young = 1e6
+poisson = 0.3
+[[body]]
+name = "block"
+material = "m"
+shape = "rectangle"
+origin = [0, 0]
+size = [0.1, 0.05]
+element_size = 0.025
+velocity = [1, 0]
+[[stage]]
+name = "brake"
+duration = "10 ms"
+drag = "100 Hz"
+[[stage]]
+name = "coast"
+duration = "10 ms"
+)";
+}  // namespace
+
+TEST_SUITE("engine") {
+  TEST_CASE("stage drag: velocity decays as (1 - c dt)^n, its work closes the energy balance") {
+    auto sim = test::make_sim(kDragScene);
+    World& w = sim->world();
+    REQUIRE(w.drag.present);
+    const auto names = sim->system_names();
+    CHECK(std::find(names.begin(), names.end(), "loads") != names.end());  // drag is a load
+    RunOptions opt;
+    opt.progress = false;
+    const RunSummary s = sim->run(opt);
+    REQUIRE(s.stage_begin.size() == 2);
+    const double dt = w.clock.dt;
+    // Explicit drag on a rigidly translating block: v_{k+1/2} = (1 - c dt) v_{k-1/2} for
+    // every step of the brake stage, then constant. Exact to round-off (1e-12).
+    const auto brake_steps = static_cast<double>(std::llround(s.stage_begin[1] / dt));
+    const double expected = std::pow(1.0 - 100.0 * dt, brake_steps);
+    CHECK(test::body_mean(w, "block", w.nodes.velocity.x) == doctest::Approx(expected).epsilon(1e-12));
+    CHECK(expected == doctest::Approx(std::exp(-1.0)).epsilon(0.01));  // 10 ms at 100 1/s
+    // The drag's (negative) work is counted with the external work: the balance closes.
+    CHECK(w.energy.external_work < 0);
+    CHECK(s.worst_balance_error < 1e-9);
+  }
+
+  TEST_CASE("stage drag: negative, or too large for the time step, is an input error") {
+    CHECK_THROWS_WITH_AS(test::make_sim(kDragScene, {"stage.brake.drag=-1"}),
+                         doctest::Contains("drag"), InputError);
+    CHECK_THROWS_WITH_AS(test::make_sim(kDragScene, {"stage.brake.drag=1e9"}),
+                         doctest::Contains("unstable"), InputError);
+  }
+}
