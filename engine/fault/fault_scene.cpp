@@ -139,10 +139,10 @@ FaultSummary expand_fault(SceneSpec& spec) {
   // settled and the gouge carries P, after the ramp, or at shear_start at the latest), then
   // shearing.
   if (spec.stages.empty()) {
-    // Loaded: the particles press on the lower plate with P over the gouge length, within
-    // 10 % (the foam at the ends takes a share).
+    // Loaded: the particles press on the lower plate with the whole load, P over the plate
+    // width (the foam is shorter than the gouge and carries none), within 10 %.
     spec.stages.push_back({"consolidation", std::max(f.shear_start, f.load_ramp), true, 1e-3,
-                           f.load_ramp, "lower", f.normal_load * f.gouge_length, 0.1,
+                           f.load_ramp, "lower", f.normal_load * w, 0.1,
                            f.consolidation_drag, f.line});
     spec.stages.push_back({"shearing", 1e30, false, 1e-3, 0.0, "", 0.0, 0.05, 0.0, f.line});
   }
@@ -157,7 +157,7 @@ FaultSummary expand_fault(SceneSpec& spec) {
   load.line = f.line;
   spec.tractions.push_back(load);
   // The bars are attached to the plates: a contact law that does not slide.
-  const double bar_penalty = spec.contact.penalty.value_or(4e9);
+  const double bar_penalty = f.bar_penalty.value_or(spec.contact.penalty.value_or(4e9));
   spec.contact_laws.push_back({f.bar_material, f.plate_material, bar_penalty, f.bar_friction, std::nullopt, f.line});
   spec.interfaces.push_back({"upper", "particles", "upper_plate", f.line});
   spec.interfaces.push_back({"lower", "particles", "lower_plate", f.line});

@@ -579,7 +579,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
                 "particle_element", "min_gap", "seed", "sensor_margin", "normal_load",
                 "shear_velocity", "load_ramp", "shear_start", "shear_ramp", "particle_material",
                 "plate_material", "bar_material", "foam_material", "bar_friction",
-                "consolidation_drag", "foam_height"});
+                "consolidation_drag", "foam_height", "bar_penalty"});
   f.line = e.line();
   auto positive = [&](std::string_view key, double& v, Dimension dim) {
     v = e.quantity(key, dim, v);
@@ -632,6 +632,10 @@ void read_fault(const Entry& e, FaultSpec& f) {
   e.check(f.shear_ramp >= 0, "shear_ramp", "must be >= 0");
   f.consolidation_drag = e.quantity("consolidation_drag", kAngularVelocity, f.consolidation_drag);
   e.check(f.consolidation_drag >= 0, "consolidation_drag", "must be >= 0 (1/s)");
+  if (e.has("bar_penalty")) {
+    f.bar_penalty = e.quantity("bar_penalty", kPressure, 0.0);
+    e.check(*f.bar_penalty > 0, "bar_penalty", "must be > 0");
+  }
   if (e.has("foam_height")) {
     f.foam_height = e.quantity("foam_height", kLength, 0.0);
     e.check(*f.foam_height > 0, "foam_height", "must be > 0");

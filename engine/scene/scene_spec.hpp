@@ -169,6 +169,7 @@ struct FaultSpec {
   std::string particle_material = "particle", plate_material = "plate";
   std::string bar_material = "bar", foam_material = "foam";
   double bar_friction = 10.0;  // the bars are attached: a contact that does not slide
+  std::optional<double> bar_penalty;  // Pa, of that contact; default [contact] penalty
 };
 
 // A row of sensors fixed in a body's material (/sensors/NAME/{ux,uy,vx,vy}, time x sensor).

@@ -9,7 +9,7 @@
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kDemo = std::string(GOUGE_SOURCE_DIR) + "/scenarios/demo.toml";
+const std::string kDemo = std::string(GOUGE_SOURCE_DIR) + "/scenarios/verification/cantilever_droop.toml";
 const std::string kBlock = std::string(GOUGE_SOURCE_DIR) + "/scenarios/verification/vibrating_block.toml";
 }  // namespace
 
