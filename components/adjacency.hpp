@@ -5,6 +5,9 @@
 namespace gouge {
 
 // Slots of each node in ascending element order, so gathered sums do not depend on threads.
-NodeElementAdjacency build_adjacency(const ElementStore& elements, std::size_t node_count);
+// Slot 3 k + local belongs to the k-th element of `ranges` taken in order (all elements when
+// `ranges` is empty); nodes of other elements get empty lists.
+NodeElementAdjacency build_adjacency(const ElementStore& elements, std::size_t node_count,
+                                     const std::vector<IndexRange>& ranges = {});
 
 }  // namespace gouge

@@ -60,8 +60,9 @@ struct ElementStore {
   std::vector<double> area0;        // reference area, m^2
   // Law constants cached per element so the force kernel streams them (Pa, Pa, Pa s).
   std::vector<double> mu, lambda, eta;
-  // Element-local nodal force slots, gathered per node through the CSR adjacency.
-  std::vector<double> slot_fx, slot_fy;  // 3 per element: [3 e + local]
+  // Element-local nodal force slots of the internal force, gathered per node through the CSR
+  // adjacency: allocated by InternalForce only, 3 per deformable element in body order.
+  std::vector<double> slot_fx, slot_fy;
   std::vector<double> dissipated;  // element.dissipated: viscous work, J/m (only with damping)
   // element.boundary: bit k set when edge k (node k -> node (k+1) % 3) is on its body's
   // boundary; triangles with a boundary edge are the only ones that can touch another body.
@@ -73,12 +74,19 @@ struct ElementStore {
     body.assign(n, BodyId{}); material.assign(n, MaterialId{});
     inv_f0_a.assign(n, 0); inv_f0_b.assign(n, 0); inv_f0_c.assign(n, 0); inv_f0_d.assign(n, 0);
     area0.assign(n, 0); mu.assign(n, 0); lambda.assign(n, 0); eta.assign(n, 0);
-    slot_fx.assign(3 * n, 0); slot_fy.assign(3 * n, 0);
     boundary.assign(n, 0);
   }
 };
 
+// deformable: triangles with internal force, nodes integrated one by one; rigid: moved as one
+// rigid body by the sum of the forces on its nodes (systems/rigid_body); fixed: never moves.
 enum class BodyKind : std::uint8_t { Deformable, Rigid, Fixed };
+
+// Half-open index ranges [begin, end) (node or element indices of bodies, merged when adjacent).
+struct IndexRange {
+  std::int32_t begin = 0, end = 0;
+  std::size_t size() const { return static_cast<std::size_t>(end - begin); }
+};
 
 struct BodyStore {
   std::vector<std::string> name;
@@ -93,6 +101,47 @@ struct BodyStore {
       if (name[i] == n) return BodyId(i);
     return BodyId{};
   }
+  std::size_t count(BodyKind k) const {
+    std::size_t c = 0;
+    for (auto x : kind) c += x == k;
+    return c;
+  }
+  // The node (or element) ranges of the bodies of kind k, adjacent ranges merged, in body order.
+  std::vector<IndexRange> node_ranges(BodyKind k) const { return ranges(k, node_begin, node_end); }
+  std::vector<IndexRange> element_ranges(BodyKind k) const {
+    return ranges(k, element_begin, element_end);
+  }
+
+ private:
+  std::vector<IndexRange> ranges(BodyKind k, const std::vector<std::int32_t>& b,
+                                 const std::vector<std::int32_t>& e) const {
+    std::vector<IndexRange> out;
+    for (std::size_t i = 0; i < kind.size(); ++i) {
+      if (kind[i] != k || b[i] == e[i]) continue;
+      if (!out.empty() && out.back().end == b[i]) out.back().end = e[i];
+      else out.push_back({b[i], e[i]});
+    }
+    return out;
+  }
+};
+
+// Rigid bodies: one row per body of kind rigid, in body order. Mass and inertia are those of
+// the body's lumped nodal masses (rho A0 / 3 per triangle vertex), so the kinetic energy and
+// momenta of the rigid motion equal the nodal sums the energy bookkeeping and sensors see.
+struct RigidStore {
+  std::vector<BodyId> body;
+  std::vector<std::int32_t> node_begin, node_end;
+  std::vector<double> mass;            // rigid.state: kg per unit thickness
+  std::vector<double> inertia;         // kg m^2 per unit thickness, about the centre of mass
+  std::vector<double> ref_cx, ref_cy;  // centre of mass in the reference configuration, m
+  std::vector<double> cx, cy;          // centre of mass at step n, m
+  std::vector<double> angle;           // rotation from the reference at step n, rad
+  std::vector<double> vx, vy, omega;   // v_{n-1/2} and omega_{n-1/2} before the step's update
+                                       // (v_{n+1/2} after it), m/s and rad/s
+  std::vector<double> fx, fy, torque;  // rigid.wrench: sum of nodal forces at step n and their
+                                       // moment about the centre of mass, N/m and N
+  std::vector<std::int32_t> of_body;   // body -> rigid row, -1 for other kinds
+  std::size_t size() const { return body.size(); }
 };
 
 // Compressed sparse rows: for node i, slots[offset[i] .. offset[i+1]) are element-local force

@@ -119,7 +119,8 @@ struct World {
   ElementStore elements;
   BodyStore bodies;
   MaterialTable materials;
-  NodeElementAdjacency adjacency;
+  NodeElementAdjacency adjacency;  // of the deformable triangles; built by InternalForce
+  RigidStore rigid;
   ConstraintTable constraints;
   TractionTable tractions;
   Gravity gravity;

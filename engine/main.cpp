@@ -34,6 +34,10 @@ std::string json_escape(const std::string& s) {
   return o;
 }
 
+const char* kind_name(BodyKind k) {
+  return k == BodyKind::Rigid ? "rigid" : k == BodyKind::Fixed ? "fixed" : "deformable";
+}
+
 void print_check(const Simulation& sim, bool json) {
   const World& w = sim.world();
   const DtBudget& b = sim.budget();
@@ -44,7 +48,8 @@ void print_check(const Simulation& sim, bool json) {
     o << "  \"bodies\": [";
     for (std::size_t i = 0; i < w.bodies.size(); ++i)
       o << (i ? ", " : "") << "{\"name\": \"" << json_escape(w.bodies.name[i]) << "\", \"group\": \""
-        << json_escape(w.bodies.group[i]) << "\", \"nodes\": "
+        << json_escape(w.bodies.group[i]) << "\", \"kind\": \"" << kind_name(w.bodies.kind[i])
+        << "\", \"nodes\": "
         << w.bodies.node_end[i] - w.bodies.node_begin[i]
         << ", \"elements\": " << w.bodies.element_end[i] - w.bodies.element_begin[i] << "}";
     o << "],\n  \"counts\": {\"bodies\": " << w.bodies.size() << ", \"nodes\": " << w.nodes.size()
@@ -78,6 +83,9 @@ void print_check(const Simulation& sim, bool json) {
   std::cout << "scene " << sim.spec().path << "\n";
   std::cout << "  " << w.bodies.size() << " bodies, " << w.nodes.size() << " nodes, "
             << w.elements.size() << " triangles\n";
+  std::cout << "  kinds: " << w.bodies.count(BodyKind::Deformable) << " deformable, "
+            << w.bodies.count(BodyKind::Rigid) << " rigid, " << w.bodies.count(BodyKind::Fixed)
+            << " fixed\n";
   // Per group (in order of first appearance): bodies, nodes, triangles.
   std::vector<std::string> groups;
   std::map<std::string, std::array<long, 3>> per_group;
@@ -132,6 +140,9 @@ int run_main(int argc, char** argv) {
   run->add_option("-o,--output", output, "results file (HDF5; default from the scene)");
   run->add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", quiet, "no progress lines");
+  long long max_steps = -1;
+  run->add_option("--max-steps", max_steps, "stop after this many steps (profiling, smoke runs)")
+      ->check(CLI::PositiveNumber);
   auto* check = app.add_subcommand("check", "validate and build a scene without stepping");
   add_common(check);
   check->add_flag("--json", json, "print the report as JSON");
@@ -181,6 +192,7 @@ int run_main(int argc, char** argv) {
     opt.command_line = cmd.str();
     opt.threads = nthreads;
     opt.progress = !quiet;
+    if (max_steps > 0) opt.max_steps = static_cast<Step>(max_steps);
     spdlog::info("{}: {} nodes, {} triangles, dt {:.4g} s ({:.3g} x limit), {} steps, {} threads",
                  spec.path, sim.world().nodes.size(), sim.world().elements.size(), sim.budget().dt,
                  sim.budget().safety(), sim.planned_steps(), nthreads);

@@ -3,6 +3,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -16,80 +17,54 @@
 #include "systems/internal_force/internal_force.hpp"
 #include "systems/loads/loads.hpp"
 #include "systems/probes/probes.hpp"
+#include "systems/rigid_body/rigid_body.hpp"
 #include "systems/sensors/sensors.hpp"
 
 namespace gouge {
 
 Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(spec)) {
   World& w = *built_.world;
-  std::vector<ForceChannel> channels;
-  // Registry order: contact_search, loads, internal_force, contact_force, energy, probes,
+  // What the scene calls for (engine/effects.cpp), in registry order: contact_search, loads,
+  // internal_force, contact_force, rigid_force, energy, probes, sensors, rigid_motion,
   // integration.
-  const bool contact = needs_contact(w);
-  if (contact) {
-    auto search = std::make_unique<ContactSearch>(w);
-    choices_.push_back({"contact_search", true,
-                        std::to_string(w.bodies.size()) + " bodies, " +
-                            std::to_string(search->candidates()) + " contact-capable triangles"});
-    systems_.push_back(std::move(search));
-  } else {
-    choices_.push_back({"contact_search", false, "fewer than two bodies"});
-  }
-  if (needs_loads(w)) {
+  const EffectPlan plan = plan_effects(spec, built_);
+  choices_ = plan.choices;
+  // Without contact (or with damping switched off) the step may be longer: choose it again.
+  const bool undamped = !plan.damping && any_damping(w);
+  if (!plan.damping) std::fill(w.elements.eta.begin(), w.elements.eta.end(), 0.0);
+  if ((!plan.contact && w.contact_laws.materials > 0) || undamped)
+    choose_time_step(spec, built_, plan.contact);
+  std::vector<ForceChannel> channels;
+  if (plan.contact)
+    systems_.push_back(std::make_unique<ContactSearch>(w, spec.contact.check_every, plan.friction));
+  if (plan.loads) {
     systems_.push_back(std::make_unique<Loads>(w));
     channels.push_back(ForceChannel::External);
-    choices_.push_back({"loads", true, w.gravity.active() ? "the scene has gravity"
-                                                          : "the scene has tractions"});
-  } else {
-    choices_.push_back({"loads", false, "no gravity and no tractions"});
   }
-  if (w.elements.size() > 0) {
-    auto f = std::make_unique<InternalForce>(w, spec.output.energy);
-    choices_.push_back({"internal_force", true,
-                        std::to_string(w.elements.size()) + " deformable triangles" +
-                            (f->damped() ? ", with viscous damping" : ", undamped")});
-    systems_.push_back(std::move(f));
+  if (plan.internal_force) {
+    systems_.push_back(std::make_unique<InternalForce>(w, plan.damping, spec.output.energy));
     channels.push_back(ForceChannel::Internal);
-  } else {
-    choices_.push_back({"internal_force", false, "no deformable triangles"});
   }
-  if (contact) {
-    const bool friction = w.contact_laws.any_friction();
-    systems_.push_back(std::make_unique<ContactForce>(w, friction));
+  if (plan.contact) {
+    systems_.push_back(std::make_unique<ContactForce>(w, plan.friction));
     channels.push_back(ForceChannel::Contact);
-    choices_.push_back({friction ? "contact_force" : "contact_force_frictionless", true,
-                        friction ? "a contact law has friction > 0"
-                                 : "every contact law has friction 0"});
-  } else {
-    choices_.push_back({"contact_force", false, "fewer than two bodies"});
   }
-  if (spec.output.energy) {
+  if (plan.rigid) systems_.push_back(std::make_unique<RigidForce>(w, channels));
+  if (plan.energy)
     systems_.push_back(std::make_unique<Energy>(w, channels, spec.output.series_every));
-    choices_.push_back({"energy", true, "output.energy = true"});
-  } else {
-    choices_.push_back({"energy", false, "output.energy = false"});
-  }
-  if (!built_.probes.empty()) {
+  if (plan.probes) {
     auto p = std::make_unique<Probes>(w, built_.probes, channels, spec.output.series_every);
     probes_ = p.get();
     systems_.push_back(std::move(p));
-    choices_.push_back({"probes", true, std::to_string(built_.probes.size()) + " probes"});
-  } else {
-    choices_.push_back({"probes", false, "no [[probe]] in the scene"});
   }
-  if (!built_.sensors.empty()) {
-    std::size_t count = 0;
-    for (const auto& r : built_.sensors) count += r.nodes.size();
+  if (plan.sensors) {
     auto s = std::make_unique<Sensors>(w, built_.sensors, channels, spec.output.series_every);
     sensors_ = s.get();
     systems_.push_back(std::move(s));
-    choices_.push_back({"sensors", true, std::to_string(built_.sensors.size()) + " sensor rows, " +
-                                             std::to_string(count) + " sensors"});
-  } else {
-    choices_.push_back({"sensors", false, "no [[sensors]] in the scene"});
   }
-  systems_.push_back(std::make_unique<Integration>(w, channels, spec.output.energy));
-  choices_.push_back({"integration", true, "always"});
+  if (plan.rigid) systems_.push_back(std::make_unique<RigidMotion>(w, spec.output.energy));
+  if (plan.integration)
+    systems_.push_back(std::make_unique<Integration>(w, channels, spec.output.energy));
   for (const auto& st : built_.stages)
     if (st.settle && !spec.output.energy)
       throw InputError(spec.path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +

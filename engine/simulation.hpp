@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/effects.hpp"
 #include "engine/scene/scene_builder.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/step_graph.hpp"
@@ -16,13 +17,6 @@ namespace gouge {
 
 class Probes;
 class Sensors;
-
-// One row of `gouge check`: a system and why it is in or out of the graph.
-struct SystemChoice {
-  std::string name;
-  bool active = false;
-  std::string reason;
-};
 
 struct RunOptions {
   std::string output_path;        // results file; empty: no output (tests, benchmarks)
@@ -62,6 +56,8 @@ class Simulation {
 
   // Seconds spent per system (system_names() order) since the last reset.
   std::vector<double> system_seconds() const { return graph_->system_seconds(); }
+  // Calls of each system's run() since the last reset (a cadence skips steps).
+  std::vector<std::int64_t> system_runs() const { return graph_->system_runs(); }
   void reset_timers() { graph_->reset_timers(); }
 
   // Energy balance error |E - (E0 + W - D)| / scale, scale the largest energy term seen so

@@ -77,7 +77,8 @@ struct StepGraph::Impl {
   tbb::flow::graph graph;
   tbb::flow::broadcast_node<tbb::flow::continue_msg> start{graph};
   std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
-  std::vector<double> seconds;  // each written only by its own node's body
+  std::vector<double> seconds;      // each written only by its own node's body
+  std::vector<std::int64_t> runs;   // likewise
   StepContext ctx;
 };
 
@@ -88,15 +89,19 @@ StepGraph::StepGraph(std::vector<System*> systems) : impl_(std::make_unique<Impl
   std::vector<bool> has_pred(systems.size(), false);
   for (const auto& [i, j] : edges_) has_pred[j] = true;
   impl_->seconds.assign(systems.size(), 0.0);
+  impl_->runs.assign(systems.size(), 0);
   for (std::size_t k = 0; k < systems.size(); ++k) {
     Impl* impl = impl_.get();
     System* s = systems[k];
+    const Step every = std::max<Step>(1, s->every());
     impl_->nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-        impl_->graph, [s, impl, k](const tbb::flow::continue_msg&) {
+        impl_->graph, [s, impl, k, every](const tbb::flow::continue_msg&) {
+          if (impl->ctx.step % every != 0) return;  // off-step: no call, no timer
           const auto t0 = std::chrono::steady_clock::now();
           s->run(impl->ctx);
           impl->seconds[k] +=
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          ++impl->runs[k];
         }));
   }
   for (std::size_t i = 0; i < systems.size(); ++i)
@@ -108,7 +113,12 @@ StepGraph::~StepGraph() = default;
 
 std::vector<double> StepGraph::system_seconds() const { return impl_->seconds; }
 
-void StepGraph::reset_timers() { std::fill(impl_->seconds.begin(), impl_->seconds.end(), 0.0); }
+std::vector<std::int64_t> StepGraph::system_runs() const { return impl_->runs; }
+
+void StepGraph::reset_timers() {
+  std::fill(impl_->seconds.begin(), impl_->seconds.end(), 0.0);
+  std::fill(impl_->runs.begin(), impl_->runs.end(), 0);
+}
 
 void StepGraph::run(const StepContext& ctx) {
   impl_->ctx = ctx;

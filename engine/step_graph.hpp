@@ -34,6 +34,8 @@ class StepGraph {
   const std::vector<std::pair<int, int>>& edges() const { return edges_; }
   // Wall time spent in each system's run() since construction (or reset), s, in system order.
   std::vector<double> system_seconds() const;
+  // How many times each system's run() was called (its cadence skips the other steps).
+  std::vector<std::int64_t> system_runs() const;
   void reset_timers();
 
  private:

@@ -26,4 +26,18 @@ std::array<double, K> block_sum(std::size_t n, Fn&& fn) {
   return total;
 }
 
+// The same over fixed chunks (see chunks.hpp): fn(begin, end) per chunk, partial sums added in
+// chunk order. Over one range chunked by kBlock it equals block_sum bitwise.
+template <std::size_t K, class Chunks, class Fn>
+std::array<double, K> chunk_sum(const Chunks& chunks, Fn&& fn) {
+  std::vector<std::array<double, K>> partial(chunks.size());
+  tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t c) {
+    partial[c] = fn(static_cast<std::size_t>(chunks[c].begin), static_cast<std::size_t>(chunks[c].end));
+  });
+  std::array<double, K> total{};
+  for (const auto& p : partial)
+    for (std::size_t k = 0; k < K; ++k) total[k] += p[k];
+  return total;
+}
+
 }  // namespace gouge

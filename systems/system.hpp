@@ -30,6 +30,9 @@ class System {
   virtual Access access() const = 0;
   // Runs one step. May use tbb::parallel_for inside; must be deterministic for any thread count.
   virtual void run(const StepContext& ctx) = 0;
+  // Cadence: the graph calls run() only on steps that are multiples of every() (>= 1). The node
+  // stays in the graph on the other steps and is passed through without calling run().
+  virtual Step every() const { return 1; }
 };
 
 // Block size for parallel loops over nodes and elements: fixed, so per-block partial sums

@@ -119,6 +119,7 @@ FaultSummary expand_fault(SceneSpec& spec) {
                          static_cast<double>(splitmix64(f.seed * 0x100000001b3ull + i) >> 11) * 0x1p-53;
     spec.bodies.push_back(generated("particle" + std::to_string(i), "particles", f.particle_material,
                                     is_large ? large : small, pack.x[i], pack.y[i], angle, f.line));
+    spec.bodies.back().kind = f.particle_kind;
   }
   sum.particles = pack.x.size();
 

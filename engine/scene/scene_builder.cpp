@@ -8,12 +8,12 @@
 #include <sstream>
 #include <unordered_set>
 
-#include "components/adjacency.hpp"
 #include "engine/errors.hpp"
 #include "engine/mesh/mesh.hpp"
 #include "engine/mesh/mesh_mirror.hpp"
 #include "engine/mesh/mesh_order.hpp"
 #include "systems/internal_force/internal_force_kernels.hpp"
+#include "systems/rigid_body/rigid_body.hpp"
 
 namespace gouge {
 
@@ -100,9 +100,11 @@ void build_contact(const SceneSpec& spec, World& w) {
       laws.tangential_penalty[idx] = l.tangential_penalty.value_or(l.penalty);
     }
   }
-  // Every pair of materials of two different bodies can touch: each needs a law.
+  // Every pair of materials of two different bodies can touch (unless both are fixed): each
+  // needs a law.
   for (std::size_t i = 0; i < w.bodies.size(); ++i)
     for (std::size_t j = i + 1; j < w.bodies.size(); ++j) {
+      if (w.bodies.kind[i] == BodyKind::Fixed && w.bodies.kind[j] == BodyKind::Fixed) continue;
       const MaterialId a = w.bodies.material[i], b = w.bodies.material[j];
       if (std::isnan(laws.penalty[laws.index(a, b)]))
         throw InputError(spec.path + ": bodies '" + w.bodies.name[i] + "' and '" +
@@ -127,12 +129,14 @@ void build_contact(const SceneSpec& spec, World& w) {
 
 }  // namespace
 
-DtBudget compute_dt_budget(const World& w) {
+DtBudget compute_dt_budget(const World& w, bool contact) {
   DtBudget b;
   b.limit = std::numeric_limits<double>::infinity();
   const auto& el = w.elements;
   const auto& p = w.nodes.reference;
+  // The element limit of deformable triangles only: rigid and fixed bodies have no elastic waves.
   for (std::size_t e = 0; e < el.size(); ++e) {
+    if (w.bodies.kind[el.body[e].index()] != BodyKind::Deformable) continue;
     const Material& mat = w.materials[el.material[e]];
     const cst::Tri r{p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
                      p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]};
@@ -155,13 +159,15 @@ DtBudget compute_dt_budget(const World& w) {
   // d in a target triangle of altitude h feels f = p L 3 d / h (phi = 3 d / h); on a lumped
   // boundary mass rho L h / 6, with the reduced mass of two such bodies, omega^2 = 36 p / (rho
   // h^2), so dt = 2 / omega = h sqrt(rho / p) / 3, with the largest penalty the material meets.
+  // Rigid bodies keep the limit of their boundary triangles' own lumped masses: conservative,
+  // since a rigid body's effective mass at a contact point is far larger.
   const auto& laws = w.contact_laws;
-  if (laws.materials == 0) return b;
+  if (laws.materials == 0 || !contact) return b;
   std::vector<double> pmax(w.materials.size(), 0.0);
   std::vector<std::string> partner(w.materials.size());
   for (std::size_t i = 0; i < w.bodies.size(); ++i)
     for (std::size_t j = 0; j < w.bodies.size(); ++j) {
-      if (i == j) continue;
+      if (i == j || w.bodies.kind[i] == BodyKind::Fixed) continue;
       const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
       const double pen = laws.penalty[laws.index(a, o)];
       if (pen > pmax[a.index()]) pmax[a.index()] = pen, partner[a.index()] = w.materials[o].name;
@@ -221,7 +227,13 @@ BuiltScene build_scene(const SceneSpec& scene) {
     const BodyId id(bi);
     w.bodies.name.push_back(b.name);
     w.bodies.group.push_back(b.group.empty() ? b.name : b.group);
-    w.bodies.kind.push_back(BodyKind::Deformable);
+    const BodyKind kind = b.kind == "rigid" ? BodyKind::Rigid
+                          : b.kind == "fixed" ? BodyKind::Fixed
+                                              : BodyKind::Deformable;
+    if (kind == BodyKind::Fixed && (b.velocity[0] != 0 || b.velocity[1] != 0 || b.angular_velocity != 0))
+      throw InputError(origin + ": a fixed body never moves: remove 'velocity' and "
+                       "'angular_velocity' or use kind = \"rigid\" or \"deformable\"");
+    w.bodies.kind.push_back(kind);
     w.bodies.material.push_back(mid);
     w.bodies.node_begin.push_back(static_cast<std::int32_t>(node0));
     w.bodies.node_end.push_back(static_cast<std::int32_t>(node0 + m.x.size()));
@@ -276,9 +288,11 @@ BuiltScene build_scene(const SceneSpec& scene) {
     node0 += m.x.size();
     elem0 += m.tri.size();
   }
+  // Fixed nodes take no acceleration (inv_mass 0: loads and sensors see them at rest).
   for (std::size_t i = 0; i < nn; ++i)
-    w.nodes.inv_mass[i] = w.nodes.mass[i] > 0 ? 1.0 / w.nodes.mass[i] : 0.0;
-  w.adjacency = build_adjacency(w.elements, nn);
+    w.nodes.inv_mass[i] = w.nodes.mass[i] > 0 && w.bodies.kind[w.nodes.body[i].index()] != BodyKind::Fixed
+                              ? 1.0 / w.nodes.mass[i]
+                              : 0.0;
 
   auto find_body = [&](const std::string& name, int line) -> std::size_t {
     for (std::size_t i = 0; i < spec.bodies.size(); ++i)
@@ -302,8 +316,16 @@ BuiltScene build_scene(const SceneSpec& scene) {
     std::int32_t stage;
   };
   std::map<std::pair<std::int32_t, int>, Prescribed> fixed;
+  auto kind_name = [&](std::size_t bi) { return spec.bodies[bi].kind; };
   for (const auto& c : spec.constraints) {
     const std::size_t bi = find_body(c.body, c.line);
+    if (w.bodies.kind[bi] != BodyKind::Deformable)
+      throw InputError(where(spec, c.line) + ": constraint: body '" + c.body + "' is " +
+                       kind_name(bi) + "; prescribed velocities apply to deformable bodies only (" +
+                       (w.bodies.kind[bi] == BodyKind::Fixed
+                            ? "a fixed body never moves anyway)"
+                            : "a rigid body moves only under forces; use kind = \"deformable\" "
+                              "with a stiff material, or kind = \"fixed\")"));
     const auto it = w.sets.nodes.find(c.body + "/" + c.set);
     if (it == w.sets.nodes.end()) throw missing_set(bi, c.set, c.line, "constraint");
     for (auto n : it->second) {
@@ -327,6 +349,10 @@ BuiltScene build_scene(const SceneSpec& scene) {
   }
   for (const auto& t : spec.tractions) {
     const std::size_t bi = find_body(t.body, t.line);
+    if (w.bodies.kind[bi] == BodyKind::Fixed)
+      throw InputError(where(spec, t.line) + ": traction: body '" + t.body +
+                       "' is fixed and never moves, so a load on it does nothing; remove the "
+                       "[[traction]] or make the body rigid or deformable");
     const auto it = w.sets.edges.find(t.body + "/" + t.set);
     if (it == w.sets.edges.end()) throw missing_set(bi, t.set, t.line, "traction");
     for (const auto& e : it->second) {
@@ -342,6 +368,7 @@ BuiltScene build_scene(const SceneSpec& scene) {
     }
   }
   w.gravity = {spec.model.gravity[0], spec.model.gravity[1], spec.model.gravity_ramp};
+  init_rigid_bodies(w);
 
   for (const auto& p : spec.probes) {
     const std::size_t bi = find_body(p.body, p.line);
@@ -374,9 +401,19 @@ BuiltScene build_scene(const SceneSpec& scene) {
 
   build_contact(spec, w);
 
+  choose_time_step(spec, out, true);
+  return out;
+}
+
+void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
+  World& w = *out.world;
   // Time step (PHYSICS.md section 4).
-  out.budget = compute_dt_budget(w);
+  out.budget = compute_dt_budget(w, contact);
   DtBudget& bud = out.budget;
+  if (!std::isfinite(bud.limit) && !spec.run.dt)
+    throw InputError(spec.path + ": the scene has no stable-step limit (no deformable body" +
+                     std::string(contact ? " and no contact" : " and contact is off") +
+                     "), so run.dt_safety cannot set the step: give run.dt");
   if (spec.run.dt) {
     bud.dt = *spec.run.dt;
     bud.dt_from_scene = true;
@@ -398,7 +435,6 @@ BuiltScene build_scene(const SceneSpec& scene) {
   } else {
     out.steps = static_cast<Step>(std::ceil(*spec.run.end_time / bud.dt - 1e-9));
   }
-  return out;
 }
 
 }  // namespace gouge

@@ -41,7 +41,14 @@ struct BuiltScene {
 // (unless run.allow_unstable_dt), degenerate meshes, probes outside their body.
 BuiltScene build_scene(const SceneSpec& spec);
 
-// The dt budget of a world whose element columns are filled (also used by tests).
-DtBudget compute_dt_budget(const World& world);
+// The dt budget of a world whose element columns are filled (also used by tests): the element
+// limit of the deformable triangles and, with `contact`, the contact limit.
+DtBudget compute_dt_budget(const World& world, bool contact = true);
+
+// Sets out.budget, the world's dt and out.steps from the scene (run.dt or run.dt_safety, end
+// time or steps); `contact`: whether the contact limit counts. Throws InputError for a dt above
+// the limit or a scene without any limit and no run.dt. build_scene calls it with contact on;
+// the engine calls it again without contact when the scene's bodies can never meet.
+void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact);
 
 }  // namespace gouge

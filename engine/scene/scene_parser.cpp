@@ -11,7 +11,7 @@
 //   [[material]]   name* (unique), density* (> 0), young* (pressure > 0), poisson*
 //                  (-1 < nu < 0.5), damping (ratio >= 0, 0)
 //   [[body]]       name* (unique), material* (a [[material]] name), group (string, name),
-//                  kind = "deformable", shape* = "rectangle" | "disk" | "mesh",
+//                  kind = "deformable" | "rigid" | "fixed", shape* = "rectangle" | "disk" | "mesh",
 //                  velocity = [vx, vy] ([0, 0]), angular_velocity (1/s, 0);
 //                  rectangle: origin = [x, y] ([0, 0]), size* = [w, h] (> 0), element_size*
 //                  (0 < e < min(w, h)); disk: center = [x, y] ([0, 0]), radius* (> 0),
@@ -23,12 +23,15 @@
 //                  ramp (time >= 0, 0)
 //   [[probe]]      name* (unique), body*, point* = [x, y] (lengths)
 //   [contact]      penalty (pressure > 0, default law), friction (>= 0, 0), tangential_penalty
-//                  (pressure > 0, the penalty), buffer (length > 0, derived)
+//                  (pressure > 0, the penalty), buffer (length > 0, derived), check_every
+//                  (int >= 1, 1)
 //   [[contact_law]] materials* = ["a", "b"], penalty* (> 0), friction (>= 0, 0),
 //                  tangential_penalty (> 0, the penalty)
 //   [[interface]]  name* (unique), groups* = ["a", "b"] (body groups; force on b from a)
 //   [[sensors]]    name* (unique), body*, points* = [[x, y], ...] (lengths)
 //   [fault]        the paper's fault model generator (see FaultSpec and scenarios/README.md)
+//   [effects]      contact, friction, damping, loads, sensors, probes = "auto" | "on" | "off"
+//                  ("auto"; engine/effects.hpp)
 //   [[stage]]      name* (unique), duration* (time > 0), settle (bool), settle_ratio (0 < r < 1,
 //                  1e-3), min_duration (time >= 0); [[constraint]] and [[traction]] take
 //                  stage = "name" (a [[stage]]) to start with that stage
@@ -49,7 +52,8 @@ namespace {
 namespace fs = std::filesystem;
 using Keys = std::vector<std::string_view>;
 
-constexpr std::string_view kTableSections[] = {"run", "model", "output", "contact", "fault"};
+constexpr std::string_view kTableSections[] = {"run", "model", "output", "contact", "fault",
+                                               "effects"};
 constexpr std::string_view kArraySections[] = {"material",    "body",        "constraint",
                                                "traction",    "probe",       "contact_law",
                                                "interface",   "sensors",     "stage"};
@@ -392,7 +396,7 @@ BodySpec read_body(Entry& e, const Context& ctx, const std::vector<MaterialSpec>
   b.material = e.required_string("material");
   require_material(e, "material", b.material, materials);
   b.group = e.string("group").value_or(b.name);
-  b.kind = e.choice("kind", {"deformable"}).value_or(b.kind);
+  b.kind = e.choice("kind", {"deformable", "rigid", "fixed"}).value_or(b.kind);
   e.required("shape");
   const std::string shape = *e.choice("shape", {"rectangle", "disk", "mesh"});
   const Keys& own = shape == "rectangle" ? kRectangle : shape == "disk" ? kDisk : kMesh;
@@ -493,7 +497,7 @@ ProbeSpec read_probe(Entry& e, const std::vector<BodySpec>& bodies,
 }
 
 void read_contact(const Entry& e, ContactSpec& c) {
-  e.check_keys("[contact]", {"penalty", "friction", "tangential_penalty", "buffer"});
+  e.check_keys("[contact]", {"penalty", "friction", "tangential_penalty", "buffer", "check_every"});
   c.line = e.line();
   c.penalty = e.quantity("penalty", kPressure);
   if (c.penalty) e.check(*c.penalty > 0, "penalty", "must be > 0");
@@ -503,6 +507,24 @@ void read_contact(const Entry& e, ContactSpec& c) {
   if (c.tangential_penalty) e.check(*c.tangential_penalty > 0, "tangential_penalty", "must be > 0");
   c.buffer = e.quantity("buffer", kLength);
   if (c.buffer) e.check(*c.buffer > 0, "buffer", "must be > 0");
+  c.check_every = e.integer("check_every").value_or(c.check_every);
+  e.check(c.check_every >= 1, "check_every", "must be >= 1 (steps between displacement checks)");
+}
+
+void read_effects(const Entry& e, EffectsSpec& fx) {
+  e.check_keys("[effects]", {"contact", "friction", "damping", "loads", "sensors", "probes"});
+  auto one = [&](std::string_view key, EffectSwitch& sw) {
+    const auto v = e.choice(key, {"auto", "on", "off"});
+    if (!v) return;
+    sw.value = *v == "on" ? Switch::On : *v == "off" ? Switch::Off : Switch::Auto;
+    sw.where = e.where(key);
+  };
+  one("contact", fx.contact);
+  one("friction", fx.friction);
+  one("damping", fx.damping);
+  one("loads", fx.loads);
+  one("sensors", fx.sensors);
+  one("probes", fx.probes);
 }
 
 // A ["a", "b"] pair of names.
@@ -578,7 +600,8 @@ void read_fault(const Entry& e, FaultSpec& f) {
                 "gouge_height", "particles", "particle_diameters", "large_fraction",
                 "particle_element", "min_gap", "seed", "sensor_margin", "normal_load",
                 "shear_velocity", "load_ramp", "shear_start", "shear_ramp", "particle_material",
-                "plate_material", "bar_material", "foam_material", "bar_friction"});
+                "plate_material", "bar_material", "foam_material", "bar_friction",
+                "particle_kind"});
   f.line = e.line();
   auto positive = [&](std::string_view key, double& v, Dimension dim) {
     v = e.quantity(key, dim, v);
@@ -635,6 +658,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
   f.foam_material = e.string("foam_material").value_or(f.foam_material);
   f.bar_friction = e.quantity("bar_friction", kDimensionless, f.bar_friction);
   e.check(f.bar_friction >= 0, "bar_friction", "must be >= 0");
+  f.particle_kind = e.choice("particle_kind", {"deformable", "rigid"}).value_or(f.particle_kind);
 }
 
 StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {
@@ -797,6 +821,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   read_contact(section("contact"), spec.contact);
   spec.fault.present = root.contains("fault");
   if (spec.fault.present) read_fault(section("fault"), spec.fault);
+  read_effects(section("effects"), spec.effects);
 
   std::map<std::string, int> material_names, body_names, probe_names;
   for (Entry& e : entries(ctx, root, "material"))

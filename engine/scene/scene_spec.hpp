@@ -49,7 +49,7 @@ struct BodySpec {
   std::string name;
   std::string material;
   std::string group;                   // defaults to name
-  std::string kind = "deformable";     // "deformable" (others in later issues)
+  std::string kind = "deformable";     // "deformable" | "rigid" | "fixed"
   ShapeKind shape = ShapeKind::Rectangle;
   std::array<double, 2> origin = {0, 0};   // rectangle lower-left corner, m
   std::array<double, 2> size = {0, 0};     // rectangle width, height, m
@@ -121,6 +121,7 @@ struct ContactSpec {
   double friction = 0;                          // default Coulomb coefficient
   std::optional<double> tangential_penalty;     // Pa, default: the normal penalty
   std::optional<double> buffer;                 // m, detection buffer (default: derived)
+  std::int64_t check_every = 1;                 // steps between displacement checks (>= 1)
   int line = 0;
 };
 
@@ -164,6 +165,23 @@ struct FaultSpec {
   std::string particle_material = "particle", plate_material = "plate";
   std::string bar_material = "bar", foam_material = "foam";
   double bar_friction = 10.0;  // the bars are attached: a contact that does not slide
+  std::string particle_kind = "deformable";  // body kind of the gouge particles
+};
+
+// [effects]: each effect is "auto" (follow the scene), "on" (an error if its prerequisites are
+// missing) or "off" (left out even if the scene calls for it). See engine/effects.hpp.
+enum class Switch { Auto, On, Off };
+struct EffectSwitch {
+  Switch value = Switch::Auto;
+  std::string where;  // "scene.toml:7: key 'effects.contact'" (for messages), "" when not given
+};
+struct EffectsSpec {
+  EffectSwitch contact;   // contact_search + contact_force
+  EffectSwitch friction;  // the frictional variant of contact_force
+  EffectSwitch damping;   // the viscous variant of internal_force
+  EffectSwitch loads;     // gravity and tractions
+  EffectSwitch sensors;
+  EffectSwitch probes;
 };
 
 // A row of sensors fixed in a body's material (/sensors/NAME/{ux,uy,vx,vy}, time x sensor).
@@ -191,6 +209,7 @@ struct SceneSpec {
   std::vector<SensorSpec> sensors;
   FaultSpec fault;
   std::vector<StageSpec> stages;
+  EffectsSpec effects;
 };
 
 // Parses and validates a scene. `overrides` are "section.key=value" strings (value in TOML

@@ -305,7 +305,10 @@ inline PairResult pair_forces_impl(const PairInput& in, double* slip) {
 // Normal contact forces only (no friction branch, no state): both orderings, a's flagged edges
 // into b and b's flagged edges into a. Velocities, mu, tangential_penalty and dt are ignored.
 // A degenerate (or inverted) triangle in the pair gives no force.
-inline PairResult pair_forces_frictionless(const PairInput& in) {
+// Not inlined: the frictionless system and pair_forces with mu = 0 then run the same machine
+// code, so they agree bit for bit (inlined, the compiler may fuse multiply-adds differently in
+// each caller; tests/effects checks the equality).
+[[gnu::noinline]] inline PairResult pair_forces_frictionless(const PairInput& in) {
   return detail::pair_forces_impl<false>(in, nullptr);
 }
 

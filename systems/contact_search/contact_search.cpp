@@ -9,14 +9,25 @@
 
 namespace gouge {
 
-bool needs_contact(const World& w) { return w.bodies.size() >= 2 && w.contact_laws.materials > 0; }
+bool needs_contact(const World& w) {
+  return w.bodies.size() >= 2 && w.contact_laws.materials > 0 &&
+         w.bodies.count(BodyKind::Fixed) < w.bodies.size();
+}
 
-ContactSearch::ContactSearch(World& world) : world_(world) {
+ContactSearch::ContactSearch(World& world, Step check_every, bool friction_state)
+    : world_(world), check_every_(std::max<Step>(1, check_every)), friction_state_(friction_state) {
   const auto& el = world_.elements;
   for (std::size_t e = 0; e < el.size(); ++e)
     if (el.boundary[e]) candidates_.push_back(static_cast<std::int32_t>(e));
+  // Search ids: the body, except that all fixed bodies share one (the first fixed body's), so
+  // that two fixed bodies are never paired.
+  std::int32_t fixed_id = -1;
+  for (std::size_t b = 0; b < world_.bodies.size() && fixed_id < 0; ++b)
+    if (world_.bodies.kind[b] == BodyKind::Fixed) fixed_id = static_cast<std::int32_t>(b);
   element_body_.resize(el.size());
-  for (std::size_t e = 0; e < el.size(); ++e) element_body_[e] = el.body[e].value;
+  for (std::size_t e = 0; e < el.size(); ++e)
+    element_body_[e] = world_.bodies.kind[el.body[e].index()] == BodyKind::Fixed ? fixed_id
+                                                                                : el.body[e].value;
   world_.nodes.channel(ForceChannel::Contact).resize(world_.nodes.size());
   detect(0);
 }
@@ -32,7 +43,10 @@ Access ContactSearch::access() const {
 void ContactSearch::run(const StepContext& ctx) {
   const auto& p = world_.nodes.position;
   const auto& c = world_.contact;
-  if (max_displacement_since(p.x, p.y, c.ref_x, c.ref_y) > 0.5 * c.margin) detect(ctx.step);
+  // Checked every k steps, a node may move k - 1 steps past the threshold before the next check:
+  // the threshold leaves room for that at the speed of the last detection.
+  const double lag = static_cast<double>(check_every_ - 1) * ctx.dt * vmax_;
+  if (max_displacement_since(p.x, p.y, c.ref_x, c.ref_y) > 0.5 * c.margin - lag) detect(ctx.step);
 }
 
 namespace {
@@ -53,13 +67,15 @@ void ContactSearch::detect(Step step) {
   World& w = world_;
   const auto& el = w.elements;
   const auto& pos = w.nodes.position;
-  // The margin is the buffer, widened so that no node can cross half of it in one step at the
-  // current speeds: a fast impact re-detects every few steps instead of tunnelling.
+  // The margin is the buffer, widened so that no node can cross half of it between two checks
+  // at the current speeds: a fast impact re-detects every few checks instead of tunnelling.
   const auto& vel = w.nodes.velocity;
   double vmax = 0;
   for (std::size_t i = 0; i < vel.size(); ++i)
     vmax = std::max(vmax, std::hypot(vel.x[i], vel.y[i]));
-  w.contact.margin = std::max(w.contact.buffer, 4.0 * vmax * w.clock.dt);
+  w.contact.margin =
+      std::max(w.contact.buffer, 4.0 * static_cast<double>(check_every_) * vmax * w.clock.dt);
+  vmax_ = vmax;
   SearchInput in{pos.x, pos.y, el.node[0], el.node[1], el.node[2], element_body_, candidates_,
                  w.contact.margin};
   find_pairs(in, scratch_, found_);
@@ -68,7 +84,7 @@ void ContactSearch::detect(Step step) {
   const std::size_t n = found_.size();
   next.a.resize(n);
   next.b.resize(n);
-  next.slip.resize(n);
+  next.slip.resize(friction_state_ ? n : 0);
   next.law.resize(n);
   next.interface.resize(n);
   next.b_side.resize(n);
@@ -80,7 +96,7 @@ void ContactSearch::detect(Step step) {
     next.b[i] = b;
     while (j < old.size() && (old.a[j] < a || (old.a[j] == a && old.b[j] < b))) ++j;
     const bool kept = j < old.size() && old.a[j] == a && old.b[j] == b;
-    next.slip[i] = kept ? old.slip[j] : std::array<double, 6>{};
+    if (friction_state_) next.slip[i] = kept ? old.slip[j] : std::array<double, 6>{};
     if (!kept && w.contact.detections > 0) {
       // A pair that is new but already overlapping was missed by the previous detection.
       contact::PairInput pin{};

@@ -1,7 +1,10 @@
 // ContactSearch (structural): keeps the list of candidate triangle pairs between different
 // bodies. Re-detects with the grid search only when the largest nodal displacement since the
 // last detection exceeds half the buffer, so no contact is missed (PHYSICS.md section 3); pairs
-// persist between detections and keep their friction state across re-detection.
+// persist between detections and keep their friction state across re-detection. The
+// displacement check runs every `check_every` steps (the detection margin then covers that
+// many steps at the speeds of the last detection). Triangles of two fixed bodies are never
+// paired: fixed bodies share one search id, like the triangles of one body.
 #pragma once
 #include <vector>
 
@@ -13,16 +16,21 @@ namespace gouge {
 
 class ContactSearch final : public System {
  public:
-  explicit ContactSearch(World& world);
+  // friction_state: keep the pairs' slip column (only the frictional contact_force uses it).
+  explicit ContactSearch(World& world, Step check_every = 1, bool friction_state = true);
   std::string_view name() const override { return "contact_search"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
+  Step every() const override { return check_every_; }
   // Runs a detection now (also used at construction for the initial pair list).
   void detect(Step step);
   std::size_t candidates() const { return candidates_.size(); }
 
  private:
   World& world_;
+  Step check_every_ = 1;
+  bool friction_state_ = true;
+  double vmax_ = 0;  // largest node speed at the last detection, m/s
   std::vector<std::int32_t> candidates_;  // contact-capable elements, ascending
   std::vector<std::int32_t> element_body_;
   SearchScratch scratch_;
@@ -30,7 +38,8 @@ class ContactSearch final : public System {
   ContactPairs next_;
 };
 
-// True when the scene needs contact: two or more bodies with contact-capable triangles.
+// True when the scene can have contact: two or more bodies with a contact law table, not all
+// of them fixed (engine/effects.cpp also rules out bodies that can never meet).
 bool needs_contact(const World& world);
 
 }  // namespace gouge

@@ -2,13 +2,18 @@
 #include "systems/energy/energy.hpp"
 
 #include "systems/block_reduce.hpp"
+#include "systems/chunks.hpp"
 #include "systems/contact_force/contact_force.hpp"
 #include "systems/internal_force/internal_force.hpp"
+#include "systems/rigid_body/rigid_body.hpp"
 
 namespace gouge {
 
 Energy::Energy(World& world, std::vector<ForceChannel> channels, Step every)
-    : world_(world), channels_(std::move(channels)), every_(every < 1 ? 1 : every) {}
+    : world_(world), channels_(std::move(channels)), every_(every < 1 ? 1 : every) {
+  node_chunks_ = chunk_ranges(world_.bodies.node_ranges(BodyKind::Deformable), kBlock);
+  elements_ = world_.bodies.element_ranges(BodyKind::Deformable);
+}
 
 Access Energy::access() const {
   Access a;
@@ -17,12 +22,12 @@ Access Energy::access() const {
   if (!world_.nodes.work.empty()) a.reads.push_back("node.work");
   if (!world_.elements.dissipated.empty()) a.reads.push_back("element.dissipated");
   if (world_.contact_laws.materials > 0) a.reads.insert(a.reads.end(), {"contact.pairs", "contact.totals"});
+  if (world_.rigid.size() > 0) a.reads.insert(a.reads.end(), {"rigid.state", "rigid.wrench"});
   a.writes = {"energy.totals"};
   return a;
 }
 
 void Energy::run(const StepContext& ctx) {
-  if (ctx.step % every_ != 0) return;
   World& w = world_;
   const auto& v = w.nodes.velocity;
   const double* m = w.nodes.mass.data();
@@ -31,7 +36,9 @@ void Energy::run(const StepContext& ctx) {
   std::vector<const Vec2Column*> cols;
   for (auto c : channels_) cols.push_back(&w.nodes.channel(c));
   const bool has_work = !w.nodes.work.empty();
-  const auto sums = block_sum<2>(w.nodes.size(), [&](std::size_t b, std::size_t e) {
+  // Kinetic energy of the deformable nodes (fixed nodes are at rest, rigid bodies below); work
+  // of loads and prescribed motion on every node.
+  const auto sums = chunk_sum<2>(node_chunks_, [&](std::size_t b, std::size_t e) {
     double ke = 0.0, work = 0.0;
     for (std::size_t i = b; i < e; ++i) {
       double fx = 0.0, fy = 0.0;
@@ -49,7 +56,11 @@ void Energy::run(const StepContext& ctx) {
     }
     return std::array<double, 2>{ke, work};
   });
-  double ke = sums[0];
+  double ke = sums[0] + rigid_kinetic_energy(w.rigid, dt);
+  double external_work = sums[1];
+  if (has_work && w.rigid.size() > 0)
+    for (std::size_t k = 0; k < w.rigid.size(); ++k)
+      for (auto i = w.rigid.node_begin[k]; i < w.rigid.node_end[k]; ++i) external_work += w.nodes.work[i];
   // Prescribed components: v_{n+1/2} is the prescribed velocity at t_n + dt/2.
   const auto& c = w.constraints;
   for (std::size_t k = 0; k < c.size(); ++k) {
@@ -72,8 +83,8 @@ void Energy::run(const StepContext& ctx) {
   }
   auto& en = w.energy;
   en.kinetic = ke;
-  en.strain = total_strain_energy(w);
-  en.external_work = sums[1];
+  en.strain = elements_.empty() ? 0.0 : total_strain_energy(w, elements_);
+  en.external_work = external_work;
   en.viscous = viscous;
   en.contact = w.pairs.size() > 0 ? total_contact_energy(w) : 0.0;
   en.friction = w.contact.friction_dissipated;

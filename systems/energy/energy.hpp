@@ -1,6 +1,7 @@
 // Energy: kinetic and strain energy of the state at step n, and the accumulated work of loads
 // and prescribed motion and viscous dissipation, every `every` steps (PHYSICS.md section 8).
-// Runs after the force systems and before Integration (it needs f_n and v_{n-1/2}).
+// Runs after the force systems and before Integration (it needs f_n and v_{n-1/2}). Rigid
+// bodies count with their rigid kinetic energy (after RigidForce, before RigidMotion).
 #pragma once
 #include <vector>
 
@@ -15,11 +16,14 @@ class Energy final : public System {
   std::string_view name() const override { return "energy"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
+  Step every() const override { return every_; }
 
  private:
   World& world_;
   std::vector<ForceChannel> channels_;
   Step every_;
+  std::vector<IndexRange> node_chunks_;  // deformable nodes
+  std::vector<IndexRange> elements_;     // deformable elements
 };
 
 }  // namespace gouge

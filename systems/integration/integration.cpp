@@ -2,18 +2,22 @@
 // the prescribed components in constraint-table order.
 #include "systems/integration/integration.hpp"
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "systems/chunks.hpp"
 
 namespace gouge {
 
 Integration::Integration(World& world, std::vector<ForceChannel> channels, bool track_work)
     : world_(world), channels_(std::move(channels)), track_work_(track_work) {
   std::sort(channels_.begin(), channels_.end());
-  if (track_work_) world_.nodes.work.assign(world_.nodes.size(), 0.0);
+  if (track_work_ && world_.nodes.work.empty()) world_.nodes.work.assign(world_.nodes.size(), 0.0);
+  const auto ranges = world_.bodies.node_ranges(BodyKind::Deformable);
+  for (const auto& r : ranges) count_ += r.size();
+  chunks_ = chunk_ranges(ranges, kBlock);
 }
 
 Access Integration::access() const {
@@ -82,9 +86,9 @@ void Integration::run(const StepContext& ctx) {
   const bool has_ext = ext.allocated();
   const bool work = track_work_ && has_ext;
   tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, w.nodes.size(), kBlock),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        const std::size_t b = r.begin(), e = r.end();
+      std::size_t{0}, chunks_.size(), [&](std::size_t k) {
+        const auto b = static_cast<std::size_t>(chunks_[k].begin);
+        const auto e = static_cast<std::size_t>(chunks_[k].end);
         switch (ch.count * 2 + (work ? 1 : 0)) {
           case 2: node_pass<1, false>(w, ch, nullptr, nullptr, b, e, dt); break;
           case 3: node_pass<1, true>(w, ch, ext.x.data(), ext.y.data(), b, e, dt); break;

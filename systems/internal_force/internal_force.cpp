@@ -1,12 +1,13 @@
 // InternalForce: element pass (stress, slots, inversion guard), then node gather pass.
 #include "systems/internal_force/internal_force.hpp"
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 
+#include "components/adjacency.hpp"
 #include "systems/block_reduce.hpp"
+#include "systems/chunks.hpp"
 
 namespace gouge {
 
@@ -16,21 +17,25 @@ cst::Tri triangle_at(const Vec2Column& p, std::int32_t i0, std::int32_t i1, std:
   return {p.x[i0], p.y[i0], p.x[i1], p.y[i1], p.x[i2], p.y[i2]};
 }
 
+// Elements [begin, end) write their slots from 3 * slot0 on.
 template <bool kDamped, bool kTrackDissipation>
-void element_pass(World& w, std::size_t begin, std::size_t end, double dt) {
+void element_pass(World& w, std::size_t begin, std::size_t end, std::size_t slot0, double dt) {
   auto& el = w.elements;
   const auto& pos = w.nodes.position;
   const auto& vel = w.nodes.velocity;
   const std::int32_t* n0 = el.node[0].data();
   const std::int32_t* n1 = el.node[1].data();
   const std::int32_t* n2 = el.node[2].data();
+  double* sfx = el.slot_fx.data();
+  double* sfy = el.slot_fy.data();
   for (std::size_t e = begin; e < end; ++e) {
+    const std::size_t q = 3 * (slot0 + (e - begin));  // this element's first slot
     const cst::Tri x = triangle_at(pos, n0[e], n1[e], n2[e]);
     const cst::Inv2 r{el.inv_f0_a[e], el.inv_f0_b[e], el.inv_f0_c[e], el.inv_f0_d[e]};
     const cst::Gradient g = cst::deformation_gradient(x, r);
     if (!(g.j > 0.0)) {
       w.guard.note_element(static_cast<std::int64_t>(e));
-      for (int k = 0; k < 3; ++k) el.slot_fx[3 * e + k] = el.slot_fy[3 * e + k] = 0.0;
+      for (int k = 0; k < 3; ++k) sfx[q + k] = sfy[q + k] = 0.0;
       continue;
     }
     cst::Stress s = cst::elastic_stress(g, el.mu[e], el.lambda[e]);
@@ -45,23 +50,40 @@ void element_pass(World& w, std::size_t begin, std::size_t end, double dt) {
         el.dissipated[e] += dt * cst::viscous_power_density(d, eta) * g.j * el.area0[e];
     }
     const cst::NodalForces f = cst::nodal_forces(x, s);
-    el.slot_fx[3 * e] = f.fx0;
-    el.slot_fy[3 * e] = f.fy0;
-    el.slot_fx[3 * e + 1] = f.fx1;
-    el.slot_fy[3 * e + 1] = f.fy1;
-    el.slot_fx[3 * e + 2] = f.fx2;
-    el.slot_fy[3 * e + 2] = f.fy2;
+    sfx[q] = f.fx0;
+    sfy[q] = f.fy0;
+    sfx[q + 1] = f.fx1;
+    sfy[q + 1] = f.fy1;
+    sfx[q + 2] = f.fx2;
+    sfy[q + 2] = f.fy2;
   }
 }
 
 }  // namespace
 
-InternalForce::InternalForce(World& world, bool track_dissipation) : world_(world) {
-  world_.nodes.channel(ForceChannel::Internal).resize(world_.nodes.size());
-  damped_ = std::any_of(world_.elements.eta.begin(), world_.elements.eta.end(),
-                        [](double eta) { return eta > 0.0; });
-  track_dissipation_ = track_dissipation && damped_;
-  if (track_dissipation_) world_.elements.dissipated.assign(world_.elements.size(), 0.0);
+bool any_damping(const World& w) {
+  for (const auto& r : w.bodies.element_ranges(BodyKind::Deformable))
+    for (auto e = r.begin; e < r.end; ++e)
+      if (w.elements.eta[e] > 0.0) return true;
+  return false;
+}
+
+InternalForce::InternalForce(World& world, bool damped, bool track_dissipation)
+    : world_(world), damped_(damped), track_dissipation_(track_dissipation && damped) {
+  World& w = world_;
+  const auto elements = w.bodies.element_ranges(BodyKind::Deformable);
+  std::int32_t slot = 0;
+  for (const auto& c : chunk_ranges(elements, kBlock / 4)) {
+    element_chunks_.push_back({c.begin, c.end, slot});
+    slot += c.end - c.begin;
+  }
+  count_ = static_cast<std::size_t>(slot);
+  node_chunks_ = chunk_ranges(w.bodies.node_ranges(BodyKind::Deformable), kBlock);
+  w.nodes.channel(ForceChannel::Internal).resize(w.nodes.size());
+  w.elements.slot_fx.assign(3 * count_, 0.0);
+  w.elements.slot_fy.assign(3 * count_, 0.0);
+  w.adjacency = build_adjacency(w.elements, w.nodes.size(), elements);
+  if (track_dissipation_) w.elements.dissipated.assign(w.elements.size(), 0.0);
 }
 
 Access InternalForce::access() const {
@@ -75,32 +97,32 @@ Access InternalForce::access() const {
 
 void InternalForce::run(const StepContext& ctx) {
   World& w = world_;
-  const std::size_t ne = w.elements.size();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ne, kBlock / 4),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      if (!damped_)
-                        element_pass<false, false>(w, r.begin(), r.end(), ctx.dt);
-                      else if (!track_dissipation_)
-                        element_pass<true, false>(w, r.begin(), r.end(), ctx.dt);
-                      else
-                        element_pass<true, true>(w, r.begin(), r.end(), ctx.dt);
-                    });
+  tbb::parallel_for(std::size_t{0}, element_chunks_.size(), [&](std::size_t k) {
+    const Chunk& c = element_chunks_[k];
+    const auto b = static_cast<std::size_t>(c.begin), e = static_cast<std::size_t>(c.end);
+    const auto s0 = static_cast<std::size_t>(c.slot0);
+    if (!damped_)
+      element_pass<false, false>(w, b, e, s0, ctx.dt);
+    else if (!track_dissipation_)
+      element_pass<true, false>(w, b, e, s0, ctx.dt);
+    else
+      element_pass<true, true>(w, b, e, s0, ctx.dt);
+  });
   auto& f = w.nodes.channel(ForceChannel::Internal);
   const auto& adj = w.adjacency;
   const double* sx = w.elements.slot_fx.data();
   const double* sy = w.elements.slot_fy.data();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, w.nodes.size(), kBlock),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                        double fx = 0.0, fy = 0.0;
-                        for (auto k = adj.offset[i]; k < adj.offset[i + 1]; ++k) {
-                          fx += sx[adj.slot[k]];
-                          fy += sy[adj.slot[k]];
-                        }
-                        f.x[i] = fx;
-                        f.y[i] = fy;
-                      }
-                    });
+  tbb::parallel_for(std::size_t{0}, node_chunks_.size(), [&](std::size_t k) {
+    for (auto i = node_chunks_[k].begin; i < node_chunks_[k].end; ++i) {
+      double fx = 0.0, fy = 0.0;
+      for (auto q = adj.offset[i]; q < adj.offset[i + 1]; ++q) {
+        fx += sx[adj.slot[q]];
+        fy += sy[adj.slot[q]];
+      }
+      f.x[i] = fx;
+      f.y[i] = fy;
+    }
+  });
 }
 
 cst::Stress element_stress(const World& w, ElementId id) {
@@ -121,9 +143,11 @@ cst::Stress element_stress(const World& w, ElementId id) {
   return s;
 }
 
-double total_strain_energy(const World& w) {
+double total_strain_energy(const World& w, const std::vector<IndexRange>& given) {
   const auto& el = w.elements;
-  return block_sum<1>(el.size(), [&](std::size_t begin, std::size_t end) {
+  const auto ranges =
+      given.empty() ? std::vector<IndexRange>{{0, static_cast<std::int32_t>(el.size())}} : given;
+  return chunk_sum<1>(chunk_ranges(ranges, kBlock), [&](std::size_t begin, std::size_t end) {
     double sum = 0.0;
     for (std::size_t e = begin; e < end; ++e) {
       const cst::Tri x =

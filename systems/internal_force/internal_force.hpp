@@ -1,5 +1,6 @@
 // InternalForce: the large-strain CST stress of every deformable triangle, as nodal forces in
-// node.force_internal (element-local slots gathered per node through CSR; no atomics).
+// node.force_internal (element-local slots gathered per node through CSR; no atomics). Only the
+// triangles and nodes of deformable bodies are visited; rigid and fixed bodies have none.
 #pragma once
 #include "components/world.hpp"
 #include "systems/internal_force/internal_force_kernels.hpp"
@@ -9,25 +10,39 @@ namespace gouge {
 
 class InternalForce final : public System {
  public:
-  // Allocates node.force_internal (and element.dissipated when track_dissipation and any
-  // element has damping). The world must outlive the system.
-  InternalForce(World& world, bool track_dissipation);
+  // Allocates node.force_internal, the element slots and the CSR adjacency of the deformable
+  // triangles (and element.dissipated when damped and track_dissipation). `damped` selects the
+  // variant with the viscous term eta D (see any_damping); without it the kernel has no viscous
+  // code at all. The world must outlive the system.
+  InternalForce(World& world, bool damped, bool track_dissipation);
   std::string_view name() const override { return "internal_force"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
   bool damped() const { return damped_; }
+  std::size_t elements() const { return count_; }
+
+  // A chunk of consecutive deformable elements and the first slot block it writes.
+  struct Chunk {
+    std::int32_t begin, end, slot0;
+  };
 
  private:
   World& world_;
   bool damped_ = false;
   bool track_dissipation_ = false;
+  std::size_t count_ = 0;
+  std::vector<Chunk> element_chunks_;
+  std::vector<IndexRange> node_chunks_;
 };
+
+// True when a deformable triangle has a viscous coefficient eta > 0 (a material with damping).
+bool any_damping(const World& world);
 
 // Cauchy stress of element e at the current state (for output), Pa.
 cst::Stress element_stress(const World& world, ElementId e);
 
-// Strain energy of all elements at the current positions, J per unit thickness (deterministic
-// block-ordered sum).
-double total_strain_energy(const World& world);
+// Strain energy of the elements in `ranges` (all elements when empty) at the current positions,
+// J per unit thickness (deterministic block-ordered sum).
+double total_strain_energy(const World& world, const std::vector<IndexRange>& ranges = {});
 
 }  // namespace gouge

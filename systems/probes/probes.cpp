@@ -1,26 +1,46 @@
 // Probes: a handful of nodes read on sample steps; sequential, the cost is the probe count.
 #include "systems/probes/probes.hpp"
 
+#include <algorithm>
+
+#include "systems/rigid_body/rigid_body.hpp"
+
 namespace gouge {
 
 Probes::Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceChannel> channels,
                Step every)
     : world_(world), probes_(std::move(probes)), channels_(std::move(channels)),
-      every_(every < 1 ? 1 : every), values_(4 * probes_.size(), 0.0) {}
+      every_(every < 1 ? 1 : every), values_(4 * probes_.size(), 0.0) {
+  for (const auto& p : probes_)
+    rigid_.push_back(world_.rigid.of_body.empty()
+                         ? -1
+                         : world_.rigid.of_body[world_.nodes.body[static_cast<std::size_t>(p.node)].index()]);
+}
 
 Access Probes::access() const {
   Access a;
   a.reads = {"node.position", "node.velocity", "node.mass"};
   for (auto c : channels_) a.reads.push_back(kForceChannelResource[static_cast<std::size_t>(c)]);
+  if (std::any_of(rigid_.begin(), rigid_.end(), [](std::int32_t r) { return r >= 0; }))
+    a.reads.insert(a.reads.end(), {"rigid.state", "rigid.wrench"});
   a.writes = {"probe.samples"};
   return a;
 }
 
 void Probes::run(const StepContext& ctx) {
-  if (ctx.step % every_ != 0) return;
   const auto& n = world_.nodes;
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const auto i = static_cast<std::size_t>(probes_[k].node);
+    if (rigid_[k] >= 0) {
+      double vx, vy;
+      rigid_point_velocity(world_.rigid, static_cast<std::size_t>(rigid_[k]), n.position.x[i],
+                           n.position.y[i], ctx.dt, vx, vy);
+      values_[4 * k] = n.position.x[i];
+      values_[4 * k + 1] = n.position.y[i];
+      values_[4 * k + 2] = vx;
+      values_[4 * k + 3] = vy;
+      continue;
+    }
     double fx = 0.0, fy = 0.0;
     for (auto c : channels_) {
       fx += n.channel(c).x[i];

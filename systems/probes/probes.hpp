@@ -1,5 +1,6 @@
 // Probes: position and velocity of chosen nodes at step n, every `every` steps, for the time
-// series. Velocity is the synchronised v_n = v_{n-1/2} + dt/2 f_n / m, like the energy.
+// series. Velocity is the synchronised v_n = v_{n-1/2} + dt/2 f_n / m, like the energy (on a
+// rigid body, that of its rigid motion).
 #pragma once
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ class Probes final : public System {
   std::string_view name() const override { return "probes"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
+  Step every() const override { return every_; }
   const std::vector<ProbePoint>& points() const { return probes_; }
   // Latest sample: x, y, vx, vy per probe, in probe order.
   const std::vector<double>& values() const { return values_; }
@@ -31,6 +33,7 @@ class Probes final : public System {
   std::vector<ForceChannel> channels_;
   Step every_;
   std::vector<double> values_;
+  std::vector<std::int32_t> rigid_;  // per probe: its body's rigid row, -1 if not rigid
 };
 
 }  // namespace gouge

@@ -1,7 +1,10 @@
 // Sensors: barycentric interpolation of nodal displacement and synchronised velocity.
 #include "systems/sensors/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "systems/rigid_body/rigid_body.hpp"
 
 namespace gouge {
 
@@ -33,24 +36,48 @@ Sensors::Sensors(World& world, std::vector<SensorRow> rows, std::vector<ForceCha
                  Step every)
     : world_(world), rows_(std::move(rows)), channels_(std::move(channels)),
       every_(every < 1 ? 1 : every) {
-  for (const auto& r : rows_) values_.emplace_back(4 * r.nodes.size(), 0.0);
+  for (const auto& r : rows_) {
+    values_.emplace_back(4 * r.nodes.size(), 0.0);
+    const auto n = r.nodes.empty() ? -1 : r.nodes[0][0];
+    rigid_.push_back(n < 0 || world_.rigid.of_body.empty()
+                         ? -1
+                         : world_.rigid.of_body[world_.nodes.body[static_cast<std::size_t>(n)].index()]);
+  }
 }
 
 Access Sensors::access() const {
   Access a;
   a.reads = {"node.position", "node.velocity", "node.mass"};
   for (auto c : channels_) a.reads.push_back(kForceChannelResource[static_cast<std::size_t>(c)]);
+  if (std::any_of(rigid_.begin(), rigid_.end(), [](std::int32_t r) { return r >= 0; }))
+    a.reads.insert(a.reads.end(), {"rigid.state", "rigid.wrench"});
   a.writes = {"sensor.samples"};
   return a;
 }
 
 void Sensors::run(const StepContext& ctx) {
-  if (ctx.step % every_ != 0) return;
   const auto& n = world_.nodes;
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     const SensorRow& row = rows_[r];
     const std::size_t count = row.nodes.size();
     double* out = values_[r].data();
+    if (rigid_[r] >= 0) {  // the rigid motion's displacement and velocity at the sensor
+      for (std::size_t s = 0; s < count; ++s) {
+        double x = 0, y = 0;
+        for (int k = 0; k < 3; ++k) {
+          const auto i = static_cast<std::size_t>(row.nodes[s][k]);
+          x += row.weights[s][k] * n.position.x[i];
+          y += row.weights[s][k] * n.position.y[i];
+        }
+        double vx, vy;
+        rigid_point_velocity(world_.rigid, static_cast<std::size_t>(rigid_[r]), x, y, ctx.dt, vx, vy);
+        out[s] = x - row.reference[s][0];
+        out[count + s] = y - row.reference[s][1];
+        out[2 * count + s] = vx;
+        out[3 * count + s] = vy;
+      }
+      continue;
+    }
     for (std::size_t s = 0; s < count; ++s) {
       double ux = 0, uy = 0, vx = 0, vy = 0;
       for (int k = 0; k < 3; ++k) {

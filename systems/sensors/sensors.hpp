@@ -1,6 +1,7 @@
 // Sensors: points fixed in a body's material, each interpolated in its host triangle with the
 // barycentric weights of its reference position; every `every` steps they record displacement
-// and velocity (the synchronised v_n = v_{n-1/2} + dt/2 f_n / m) per sensor row.
+// and velocity (the synchronised v_n = v_{n-1/2} + dt/2 f_n / m; on a rigid body that of its
+// rigid motion at step n) per sensor row.
 #pragma once
 #include <array>
 #include <string>
@@ -31,6 +32,7 @@ class Sensors final : public System {
   std::string_view name() const override { return "sensors"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
+  Step every() const override { return every_; }
   const std::vector<SensorRow>& rows() const { return rows_; }
   // Latest sample of row r: ux, uy, vx, vy, each one value per sensor, in that order.
   const std::vector<double>& values(std::size_t r) const { return values_[r]; }
@@ -41,6 +43,7 @@ class Sensors final : public System {
   std::vector<ForceChannel> channels_;
   Step every_;
   std::vector<std::vector<double>> values_;
+  std::vector<std::int32_t> rigid_;  // per row: its body's rigid row, -1 if not rigid
 };
 
 }  // namespace gouge

@@ -28,7 +28,7 @@ TEST_SUITE("components") {
     CHECK(n.work.empty());
     ElementStore e;
     e.resize(4);
-    CHECK(e.slot_fx.size() == 12);
+    CHECK(e.slot_fx.empty());  // allocated by InternalForce only
     CHECK(e.dissipated.empty());
   }
 

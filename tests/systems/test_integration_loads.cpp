@@ -19,6 +19,11 @@ void two_nodes(World& w) {
   w.nodes.mass = {2.0, 2.0};
   w.nodes.inv_mass = {0.5, 0.5};
   w.bodies.name = {"b"};
+  w.bodies.kind = {BodyKind::Deformable};
+  w.bodies.node_begin = {0};
+  w.bodies.node_end = {2};
+  w.bodies.element_begin = {0};
+  w.bodies.element_end = {0};
   w.nodes.body = {BodyId(0), BodyId(0)};
 }
 }  // namespace
