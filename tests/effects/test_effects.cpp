@@ -61,7 +61,7 @@ bool has(const std::string& text, const std::string& part) {
 }  // namespace
 
 TEST_SUITE("effects") {
-  TEST_CASE("single body: internal force, energy and integration only; no contact or load columns") {
+  TEST_CASE("single body: internal force and energy and integration only - no contact or load columns") {
     auto sim = test::make_sim(kRun + kMaterial + block("a", 0, 0, 0));
     CHECK(names(*sim) == Names{"internal_force", "energy", "integration"});
     const World& w = sim->world();
@@ -76,7 +76,7 @@ TEST_SUITE("effects") {
     CHECK(w.rigid.size() == 0);
   }
 
-  TEST_CASE("two bodies that never meet: no contact systems, no contact columns, no contact dt limit") {
+  TEST_CASE("two bodies that never meet: no contact systems or columns and no contact dt limit") {
     // At rest, nothing drives the scene: nothing can ever move, 0.2 m apart.
     auto sim = test::make_sim(kRun + kMaterial + kContact + block("a", 0, 0, 0) + block("b", 0.25, 0, 0));
     CHECK(names(*sim) == Names{"internal_force", "energy", "integration"});
@@ -102,7 +102,7 @@ TEST_SUITE("effects") {
     CHECK(names(*gravity).front() == "contact_search");
   }
 
-  TEST_CASE("bodies that all are fixed: no contact, no forces, no integration") {
+  TEST_CASE("bodies that all are fixed: no contact and no forces and no integration") {
     auto sim = test::make_sim("[run]\nsteps = 20\ndt = 1e-5\n" + kMaterial + kContact +
                               disk("a", 0, 0, "fixed") + disk("b", 0.015, 0, "fixed"));
     CHECK(names(*sim) == Names{"energy"});
@@ -111,7 +111,7 @@ TEST_SUITE("effects") {
     CHECK(sim->world().elements.slot_fx.empty());
   }
 
-  TEST_CASE("frictionless contact: the frictionless variant, no friction state") {
+  TEST_CASE("frictionless contact: the frictionless variant and no friction state") {
     auto sim = test::make_sim(kRun + kMaterial + kContact + block("a", 0, 0, 1) + block("b", 0.0502, 0, -1));
     CHECK(names(*sim) == Names{"contact_search", "internal_force", "contact_force_frictionless",
                                "energy", "integration"});
@@ -126,7 +126,7 @@ TEST_SUITE("effects") {
     CHECK(rough->world().pairs.slip.size() == rough->world().pairs.size());
   }
 
-  TEST_CASE("rigid particles on a deformable plate: rigid systems, internal force for the plate only") {
+  TEST_CASE("rigid particles on a deformable plate: rigid systems and internal force for the plate only") {
     const std::string plate = "[[body]]\nname = \"plate\"\nmaterial = \"m\"\nshape = \"rectangle\"\n"
                               "origin = [-0.05, -0.03]\nsize = [0.1, 0.02]\nelement_size = 0.005\n";
     auto sim = test::make_sim(kRun + kMaterial + kContact + plate + disk("p0", -0.02, 0, "rigid") +
@@ -145,7 +145,7 @@ TEST_SUITE("effects") {
       CHECK(w.adjacency.offset[i + 1] == w.adjacency.offset[i]);
   }
 
-  TEST_CASE("rigid bodies only: no internal force, no element slots, no adjacency") {
+  TEST_CASE("rigid bodies only: no internal force and no element slots or adjacency") {
     auto sim = test::make_sim(kRun + kMaterial + kContact + disk("a", 0, 0, "rigid", "velocity = [1, 0]\n") +
                               disk("b", 0.025, 0, "rigid") + disk("wall", 0.05, 0, "fixed"));
     CHECK(names(*sim) == Names{"contact_search", "contact_force_frictionless", "rigid_force",
@@ -170,7 +170,7 @@ TEST_SUITE("effects") {
     CHECK(names(*on) == Names{"loads", "internal_force", "energy", "integration"});
   }
 
-  TEST_CASE("damping: the undamped variant unless a material has damping; effects.damping = off zeroes it") {
+  TEST_CASE("damping: the undamped variant unless a material has damping - effects.damping = off zeroes it") {
     const std::string scene = kRun + kMaterial + block("a", 0, 0, 0);
     auto damped = test::make_sim(scene, {"material.m.damping=0.1"});
     CHECK(has(damped->choices()[2].reason, "with viscous damping"));
@@ -255,7 +255,7 @@ TEST_SUITE("effects") {
     CHECK(differing(frictionless, with_friction) != "");  // friction does change the answer here
   }
 
-  TEST_CASE("sensors every k steps record the every-step samples, subsampled") {
+  TEST_CASE("sensors every k steps record the every-step samples subsampled") {
     // A block falls onto a fixed one; sensors on both, the energy series too.
     const std::string scene =
         "[run]\nsteps = 300\n[model]\ngravity = [0, -9.81]\n" + kMaterial + kContact +

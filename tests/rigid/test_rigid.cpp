@@ -2,9 +2,11 @@
 // very stiff deformable body moves like the rigid one, collisions conserve momentum, sensors
 // read the rigid motion, fixed bodies never move, and the scene rules for kinds.
 #include <doctest/doctest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "engine/errors.hpp"
 #include "systems/sensors/sensors.hpp"
@@ -77,7 +79,7 @@ std::string error_of(const std::string& scene) {
 }  // namespace
 
 TEST_SUITE("rigid") {
-  TEST_CASE("free flight: momentum and angular momentum conserved to round-off, shape exact") {
+  TEST_CASE("free flight: momentum and angular momentum conserved to round-off and the shape exact") {
     // 5000 steps of 0.1 ms at 30 rad/s: 15 rad, about 2.4 turns.
     const double dt = 1e-4, omega = 30;
     auto sim = test::make_sim("[run]\nsteps = 5000\ndt = 1e-4\n" + kMaterial +
@@ -236,7 +238,7 @@ velocity = [-1, 0]
     CHECK(worst < 1e-12);  // m and m/s: round-off of the placement and interpolation
   }
 
-  TEST_CASE("a fixed body never moves; a block comes to rest on it") {
+  TEST_CASE("a fixed body never moves and a block comes to rest on it") {
     auto sim = test::make_sim(R"(
 [run]
 end_time = 0.15
@@ -284,7 +286,7 @@ element_size = 0.005
     CHECK(std::fabs(test::body_mean(w, "block", w.nodes.velocity.y)) < 1e-3);
   }
 
-  TEST_CASE("scene rules: no constraint on rigid or fixed bodies, no velocity or load on fixed ones") {
+  TEST_CASE("scene rules: no constraint on rigid or fixed bodies and no velocity or load on fixed ones") {
     std::string e = error_of("[run]\nsteps = 5\ndt = 1e-5\n" + kMaterial + rectangle("rigid") +
                              "[[constraint]]\nbody = \"r\"\nset = \"left\"\nvx = 0\n");
     CHECK(e.find("deformable bodies only") != std::string::npos);
@@ -296,7 +298,31 @@ element_size = 0.005
     CHECK(e.find("is fixed and never moves") != std::string::npos);
   }
 
-  TEST_CASE("the fault with rigid particles: the particles are rigid, the rest deformable") {
+  TEST_CASE("rigid discs on a stack with friction: bitwise identical on 1 and 2 threads") {
+    // Three of the five discs rigid, between deformable discs and on the clamped deformable
+    // floor: rigid-rigid, rigid-deformable and deformable-deformable contacts with friction.
+    const std::vector<std::string> set = {"run.end_time=\"5 ms\"", "body.disc0.kind=rigid",
+                                          "body.disc2.kind=rigid", "body.disc4.kind=rigid"};
+    auto state = [&](int threads) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      auto sim = test::load_sim("verification/disc_stack.toml", set);
+      for (Step n = 0; n < 6000; ++n) sim->step();
+      const World& w = sim->world();
+      CHECK(w.rigid.size() == 3);
+      CHECK(w.pairs.size() > 10);
+      std::vector<double> out = w.nodes.position.x;
+      out.insert(out.end(), w.nodes.position.y.begin(), w.nodes.position.y.end());
+      out.insert(out.end(), w.nodes.velocity.x.begin(), w.nodes.velocity.x.end());
+      out.insert(out.end(), w.rigid.omega.begin(), w.rigid.omega.end());
+      out.push_back(w.energy.total());
+      return out;
+    };
+    const auto one = state(1), two = state(2);
+    REQUIRE(one.size() == two.size());
+    CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)) == 0);
+  }
+
+  TEST_CASE("the fault with rigid particles: the particles are rigid and the rest deformable") {
     auto sim = test::load_sim("fault/reduced.toml", {"fault.particle_kind=rigid"});
     const World& w = sim->world();
     CHECK(w.rigid.size() == sim->fault().particles);
