@@ -7,23 +7,12 @@
 #include <filesystem>
 #include <vector>
 
+#include "tests/h5_read.hpp"
 #include "tests/support.hpp"
 
 namespace fs = std::filesystem;
 
-namespace {
-std::vector<double> read_all(hid_t file, const char* name) {
-  const hid_t d = H5Dopen2(file, name, H5P_DEFAULT);
-  REQUIRE(d >= 0);
-  const hid_t sp = H5Dget_space(d);
-  const hssize_t n = H5Sget_simple_extent_npoints(sp);
-  std::vector<double> v(static_cast<std::size_t>(n));
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Sclose(sp);
-  H5Dclose(d);
-  return v;
-}
-}  // namespace
+using gouge::test::read_all;
 
 TEST_SUITE("fault") {
   TEST_CASE("reduced fault model: a short run writes every dataset, finite") {
