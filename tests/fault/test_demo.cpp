@@ -1,0 +1,73 @@
+// The demo (scenarios/demo.toml, the README's first command) in CI: it consolidates by its load
+// criterion, then shears, writing every dataset; the macroscopic friction stays finite and, once
+// the top bar has loaded the plates, positive on both interfaces. The full demo (70 ms, the
+// stick-slip cycles) runs in `bash tools/demo`; this is its first 22 ms.
+#include <doctest/doctest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "tests/h5_read.hpp"
+#include "tests/support.hpp"
+
+using gouge::test::read_all;
+
+TEST_SUITE("fault") {
+  TEST_CASE("demo: consolidation ends by its criterion, shearing keeps mu finite and positive") {
+    gouge::test::TempDir tmp("demo_run");
+    auto sim = gouge::test::load_sim("demo.toml", {"run.end_time=\"22 ms\""});
+    gouge::RunOptions opt;
+    opt.output_path = (tmp.path / "demo.h5").string();
+    opt.progress = false;
+    const gouge::RunSummary s = sim->run(opt);
+    // Consolidation ends when the gouge carries P and the kinetic energy has settled, before
+    // its 15 ms cap (measured: 9.3 ms).
+    REQUIRE(s.stage_begin.size() == 2);
+    const double ts = s.stage_begin[1];
+    MESSAGE("shearing began at " << ts * 1e3 << " ms");
+    CHECK(ts < 0.015 - 1e-6);
+    CHECK(ts > 0.003);  // not before the load ramp is over
+    CHECK(s.worst_balance_error < 0.01);
+
+    const hid_t f = H5Fopen(opt.output_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    const auto t = read_all(f, "/time");
+    REQUIRE(t.size() > 100);
+    for (const char* name : {"/sensors/upper/vx", "/sensors/lower/vx", "/sensors/upper/ux",
+                             "/sensors/lower/ux", "/sensors/upper/uy", "/sensors/lower/vy",
+                             "/interface/upper/fx", "/interface/upper/fy", "/interface/lower/fx",
+                             "/interface/lower/fy", "/fault/thickness", "/energy/kinetic",
+                             "/energy/balance_error", "/contact/pairs"}) {
+      const auto v = read_all(f, name);
+      INFO(name);
+      CHECK(v.size() % t.size() == 0);
+      std::size_t bad = 0;
+      for (double x : v) bad += !std::isfinite(x);
+      CHECK(bad == 0);
+    }
+    const auto mu_u = read_all(f, "/interface/upper/mu");
+    const auto mu_l = read_all(f, "/interface/lower/mu");
+    const auto h = read_all(f, "/fault/thickness");
+    H5Fclose(f);
+    // Shearing: mu finite and below 1 throughout; positive once the bar has moved for 9 ms
+    // (0.45 mm at V = 50 mm/s; before that the shear stress locked in by the consolidation,
+    // of either sign, still shows). Measured minimum over 9-12.7 ms: about 0.08 on both.
+    std::size_t loaded = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] < ts) continue;
+      CHECK(std::fabs(mu_u[k]) < 1.0);
+      CHECK(std::fabs(mu_l[k]) < 1.0);
+      if (t[k] >= ts + 9e-3) {
+        ++loaded;
+        CHECK(mu_u[k] > 0.0);
+        CHECK(mu_l[k] > 0.0);
+      }
+      // The consolidated gouge: its disks (141 mm^2) at a packing fraction of 0.80-0.90 over
+      // the 31 mm between the foam blocks, plus the teeth (0.84 mm): 5.9-6.5 mm.
+      CHECK(h[k] > 5.9e-3);
+      CHECK(h[k] < 6.8e-3);
+    }
+    CHECK(loaded > 50);
+  }
+}
