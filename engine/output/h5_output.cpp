@@ -3,6 +3,7 @@
 #include "engine/output/h5_output.hpp"
 
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -14,6 +15,7 @@
 #include <utility>
 
 #include "engine/errors.hpp"
+#include "engine/output/h5_handle.hpp"
 
 namespace gouge {
 
@@ -29,52 +31,9 @@ hsize_t series_chunk_rows(std::size_t width) {
   return rows < kMaxRows ? rows : kMaxRows;
 }
 
-// The innermost message on the current HDF5 error stack (automatic printing is off).
-std::string hdf5_error_detail() {
-  std::string detail;
-  H5Ewalk2(
-      H5E_DEFAULT, H5E_WALK_UPWARD,
-      [](unsigned n, const H5E_error2_t* err, void* data) -> herr_t {
-        if (n == 0 && err != nullptr && err->desc != nullptr) {
-          *static_cast<std::string*>(data) = err->desc;
-        }
-        return 0;
-      },
-      &detail);
-  return detail;
-}
+using h5::Handle;
 
-// Owns one HDF5 identifier and closes it with the matching H5?close function.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle(Handle&& other) noexcept
-      : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
-  Handle& operator=(Handle&& other) noexcept {
-    if (this != &other) {
-      reset();
-      id_ = std::exchange(other.id_, H5I_INVALID_HID);
-      closer_ = other.closer_;
-    }
-    return *this;
-  }
-  ~Handle() { reset(); }
-
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-  void reset() noexcept {
-    if (id_ >= 0 && closer_ != nullptr) closer_(id_);
-    id_ = H5I_INVALID_HID;
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer closer_ = nullptr;
-};
+std::string hdf5_error_detail() { return h5::error_detail(); }
 
 std::string xml_escape(const std::string& text) {
   std::string out;
@@ -136,6 +95,7 @@ struct H5Output::Impl {
   };
 
   std::string path;
+  bool append = false;  // opened to continue a run (resume)
   std::string xdmf_path;
   std::string h5_name;  // file name the XDMF refers to
   Handle file;
@@ -262,6 +222,31 @@ struct H5Output::Impl {
     check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), "flushing the file");
   }
 
+  // The number of rows (first dimension) of an open dataset.
+  hsize_t extent_rows(hid_t dataset, const std::string& name) const {
+    Handle space = checked(H5Dget_space(dataset), H5Sclose, "getting the dataspace of '" + name + "'");
+    std::array<hsize_t, 2> dims{0, 0};
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 1 || rank > 2) fail("reading the rank of '" + name + "'");
+    check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), "reading the size of '" + name + "'");
+    return dims[0];
+  }
+
+  // Width of an existing series dataset: 0 for (n), w for (n, w).
+  std::size_t extent_width(hid_t dataset, const std::string& name) const {
+    Handle space = checked(H5Dget_space(dataset), H5Sclose, "getting the dataspace of '" + name + "'");
+    std::array<hsize_t, 2> dims{0, 0};
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 1 || rank > 2) fail("reading the rank of '" + name + "'");
+    check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), "reading the size of '" + name + "'");
+    return rank == 1 ? 0 : static_cast<std::size_t>(dims[1]);
+  }
+
+  void shrink(hid_t dataset, std::size_t width, hsize_t new_rows, const std::string& name) const {
+    const std::array<hsize_t, 2> dims{new_rows, width};
+    check(H5Dset_extent(dataset, dims.data()), "truncating '" + name + "'");
+  }
+
   std::string hdf_item(const std::string& dataset, const std::string& dims,
                        const char* number_type, int precision) const {
     return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + number_type +
@@ -380,11 +365,78 @@ H5Output::H5Output(const std::string& path, const RunMetadata& meta) : impl_(new
   m.flush();
 }
 
+H5Output::H5Output(const std::string& path, Append) : impl_(new Impl) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Impl& m = *impl_;
+  m.path = path;
+  m.append = true;
+  const std::filesystem::path fs_path(path);
+  std::filesystem::path xdmf = fs_path;
+  xdmf.replace_extension(".xdmf");
+  m.xdmf_path = xdmf.string();
+  m.h5_name = fs_path.filename().string();
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(fs_path, error))
+    throw InputError("results file '" + path + "' to continue does not exist");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw InputError("results file '" + path + "' to continue is not an HDF5 file");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file < 0) {
+    const std::string detail = hdf5_error_detail();
+    throw InputError("cannot open results file '" + path + "' to continue it" +
+                     (detail.empty() ? std::string() : " (" + detail + ")"));
+  }
+  m.file = Handle(file, H5Fclose);
+  auto open = [&](const char* name, bool group) {
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0)
+      throw InputError("results file '" + path + "' has no " + name + ": not a gouge results file");
+    const hid_t id = group ? H5Gopen2(file, name, H5P_DEFAULT) : H5Dopen2(file, name, H5P_DEFAULT);
+    return m.checked(id, group ? H5Gclose : H5Dclose, std::string("opening ") + name);
+  };
+  m.meta = open("/meta", true);
+  m.time_ds = open("/time", false);
+  m.step_ds = open("/step", false);
+  m.rows = m.extent_rows(m.time_ds.get(), "/time");
+  if (H5Lexists(file, "/mesh", H5P_DEFAULT) > 0) {
+    Handle reference = open("/mesh/reference", false);
+    Handle triangles = open("/mesh/triangles", false);
+    m.nodes = m.extent_rows(reference.get(), "/mesh/reference");
+    m.elements = m.extent_rows(triangles.get(), "/mesh/triangles");
+    m.mesh_written = true;
+  }
+  if (H5Lexists(file, "/snapshots", H5P_DEFAULT) > 0) {
+    m.snapshots_group = open("/snapshots", true);
+    std::vector<std::string> names;
+    H5Literate(
+        m.snapshots_group.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+        [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+          static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+          return 0;
+        },
+        &names);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (names[k] != snapshot_name(k))
+        throw InputError("results file '" + path + "': snapshot '" + names[k] +
+                         "' is out of sequence (expected " + snapshot_name(k) + ")");
+      Handle group = m.checked(H5Gopen2(m.snapshots_group.get(), names[k].c_str(), H5P_DEFAULT),
+                               H5Gclose, "opening snapshot " + names[k]);
+      Snapshot s{names[k], 0, 0};
+      Handle time = m.checked(H5Aopen(group.get(), "time", H5P_DEFAULT), H5Aclose,
+                              "opening the time of snapshot " + names[k]);
+      m.check(H5Aread(time.get(), H5T_NATIVE_DOUBLE, &s.time), "reading a snapshot time");
+      Handle step = m.checked(H5Aopen(group.get(), "step", H5P_DEFAULT), H5Aclose,
+                              "opening the step of snapshot " + names[k]);
+      m.check(H5Aread(step.get(), H5T_NATIVE_INT64, &s.step), "reading a snapshot step");
+      m.snapshots.push_back(std::move(s));
+    }
+  }
+}
+
 H5Output::~H5Output() = default;
 
 int H5Output::add_series(const std::string& dataset, std::size_t width, const std::string& units) {
   Impl& m = *impl_;
-  if (m.rows > 0) {
+  if (m.rows > 0 && !m.append) {
     throw std::logic_error("H5Output: series '" + dataset + "' added after the first sample");
   }
   const std::string name = normalise_dataset_name(dataset);
@@ -400,7 +452,19 @@ int H5Output::add_series(const std::string& dataset, std::size_t width, const st
   }
   Impl::Series s;
   s.name = name;
-  s.dataset = m.create_series_dataset(name, H5T_IEEE_F64LE, width, units);
+  if (m.append) {
+    if (H5Lexists(m.file.get(), name.c_str(), H5P_DEFAULT) <= 0)
+      throw InputError("results file '" + m.path + "' has no dataset " + name +
+                       ": it was not written by this scene");
+    s.dataset = m.checked(H5Dopen2(m.file.get(), name.c_str(), H5P_DEFAULT), H5Dclose,
+                          "opening dataset '" + name + "'");
+    const std::size_t has = m.extent_width(s.dataset.get(), name);
+    if (has != width)
+      throw InputError("results file '" + m.path + "': dataset " + name + " has width " +
+                       std::to_string(has) + ", this scene writes " + std::to_string(width));
+  } else {
+    s.dataset = m.create_series_dataset(name, H5T_IEEE_F64LE, width, units);
+  }
   s.width = width;
   m.series.push_back(std::move(s));
   m.values_per_sample += width == 0 ? 1 : width;
@@ -528,6 +592,70 @@ void H5Output::set_meta(const std::string& key, const std::string& value) {
 void H5Output::set_meta(const std::string& key, double value) {
   impl_->write_double_attribute(impl_->meta.get(), key, value);
   impl_->flush();
+}
+
+std::string H5Output::meta_string(const std::string& key) const {
+  const Impl& m = *impl_;
+  if (H5Aexists(m.meta.get(), key.c_str()) <= 0) return {};
+  Handle attribute = m.checked(H5Aopen(m.meta.get(), key.c_str(), H5P_DEFAULT), H5Aclose,
+                               "opening attribute '" + key + "'");
+  Handle type = m.string_type();
+  char* text = nullptr;
+  m.check(H5Aread(attribute.get(), type.get(), &text), "reading attribute '" + key + "'");
+  std::string value = text ? text : "";
+  H5free_memory(text);
+  return value;
+}
+
+void H5Output::remove_meta(const std::string& key) {
+  Impl& m = *impl_;
+  if (H5Aexists(m.meta.get(), key.c_str()) > 0)
+    m.check(H5Adelete(m.meta.get(), key.c_str()), "deleting attribute '" + key + "'");
+}
+
+void H5Output::truncate(std::size_t rows, std::size_t snapshots) {
+  Impl& m = *impl_;
+  const hsize_t keep = rows;
+  auto too_short = [&](const std::string& name, hsize_t has) {
+    return InputError("results file '" + m.path + "': " + name + " has " + std::to_string(has) +
+                      " rows, the checkpoint counts " + std::to_string(rows) +
+                      ": the file is not the one the checkpoint was written with");
+  };
+  if (m.rows < keep) throw too_short("/time", m.rows);
+  const hsize_t step_rows = m.extent_rows(m.step_ds.get(), "/step");
+  if (step_rows < keep) throw too_short("/step", step_rows);
+  for (const Impl::Series& s : m.series) {
+    const hsize_t has = m.extent_rows(s.dataset.get(), s.name);
+    if (has < keep) throw too_short(s.name, has);
+  }
+  if (m.snapshots.size() < snapshots)
+    throw InputError("results file '" + m.path + "' has " + std::to_string(m.snapshots.size()) +
+                     " snapshots, the checkpoint counts " + std::to_string(snapshots) +
+                     ": the file is not the one the checkpoint was written with");
+  m.shrink(m.time_ds.get(), 0, keep, "/time");
+  m.shrink(m.step_ds.get(), 0, keep, "/step");
+  for (const Impl::Series& s : m.series) m.shrink(s.dataset.get(), s.width, keep, s.name);
+  m.rows = keep;
+  while (m.snapshots.size() > snapshots) {
+    const std::string name = m.snapshots.back().name;
+    m.check(H5Ldelete(m.snapshots_group.get(), name.c_str(), H5P_DEFAULT),
+            "deleting snapshot " + name);
+    m.snapshots.pop_back();
+  }
+  m.flush();
+  if (m.mesh_written) m.write_xdmf();
+}
+
+std::size_t H5Output::rows() const { return impl_->rows; }
+
+std::size_t H5Output::snapshots() const { return impl_->snapshots.size(); }
+
+void H5Output::sync() {
+  Impl& m = *impl_;
+  m.flush();
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(m.file.get(), H5P_DEFAULT, &handle) >= 0 && handle != nullptr)
+    ::fsync(*static_cast<int*>(handle));
 }
 
 void H5Output::flush() { impl_->flush(); }

@@ -33,16 +33,27 @@ struct RunMetadata {
 //                  stress (elements, 3) "Pa" (sxx, syy, sxy); attributes time, step
 // Rows are appended with chunked, extendible datasets and the file is flushed after each
 // sample, so a killed run leaves a file h5py opens.
+//
+// A resumed run opens its results file again (the Append constructor), registers the same
+// series (add_series then opens each and checks its width), and truncate()s the rows and
+// snapshots written after its checkpoint, so the file continues without duplicated or missing
+// rows.
 class H5Output {
  public:
+  struct Append {};
+
   // Creates (truncates) the file. Throws InputError if it cannot be created.
   H5Output(const std::string& path, const RunMetadata& meta);
+  // Opens an existing results file for appending. Throws InputError if it cannot be opened as
+  // a results file (no /meta, /time or /step).
+  H5Output(const std::string& path, Append);
   ~H5Output();
   H5Output(const H5Output&) = delete;
   H5Output& operator=(const H5Output&) = delete;
 
   // Registers a time-series dataset before the first sample; width 0 = scalar per row.
-  // Returns the channel index used by append().
+  // Returns the channel index used by append(). Append mode: opens the existing dataset and
+  // throws InputError if it is missing or has another width.
   int add_series(const std::string& dataset, std::size_t width, const std::string& units);
 
   // One sample: time and step, then every registered channel's row in registration order
@@ -60,7 +71,22 @@ class H5Output {
   void set_meta(const std::string& key, const std::string& value);
   void set_meta(const std::string& key, double value);
 
+  // The string attribute `key` of /meta, "" if there is none.
+  std::string meta_string(const std::string& key) const;
+  void remove_meta(const std::string& key);
+
+  // Append mode, after add_series: keeps the first `rows` samples of /time, /step and every
+  // series and the first `snapshots` snapshots, dropping the rest (and rewrites the XDMF
+  // index). Throws InputError if a dataset has fewer than `rows` rows or the file fewer
+  // snapshots: the file is not the one the checkpoint was written with.
+  void truncate(std::size_t rows, std::size_t snapshots);
+  std::size_t rows() const;
+  std::size_t snapshots() const;
+
   void flush();
+  // Flushes and asks the OS to put the file on disk (fsync), e.g. before a checkpoint that
+  // counts its rows.
+  void sync();
   const std::string& path() const;
 
  private:
