@@ -8,6 +8,8 @@
 //                  [0, 0]), gravity_ramp (time >= 0, 0)
 //   [output]       file (string, "": SCENE.h5), series_every (int >= 1, 1), snapshot_every
 //                  (int >= 0, 0), energy (bool, true)
+//   [checkpoint]   file (string, "": RESULTS.checkpoint.h5), every_steps (int >= 0, 0: off),
+//                  every_wall (time >= 0, wall-clock, 0: off)
 //   [[material]]   name* (unique), density* (> 0), young* (pressure > 0), poisson*
 //                  (-1 < nu < 0.5), damping (ratio >= 0, 0)
 //   [[body]]       name* (unique), material* (a [[material]] name), group (string, name),
@@ -30,8 +32,10 @@
 //   [[sensors]]    name* (unique), body*, points* = [[x, y], ...] (lengths)
 //   [fault]        the paper's fault model generator (see FaultSpec and scenarios/README.md)
 //   [[stage]]      name* (unique), duration* (time > 0), settle (bool), settle_ratio (0 < r < 1,
-//                  1e-3), min_duration (time >= 0); [[constraint]] and [[traction]] take
-//                  stage = "name" (a [[stage]]) to start with that stage
+//                  1e-3), min_duration (time >= 0), interface, normal_force, force_tolerance,
+//                  series_every (int >= 1), snapshot_every (int >= 0) (both: [output]'s);
+//                  [[constraint]] and [[traction]] take stage = "name" (a [[stage]]) to start
+//                  with that stage
 // Overrides "section.key=value" / "section.NAME-or-INDEX.key=value" edit the TOML tree first.
 #include <algorithm>
 #include <filesystem>
@@ -49,7 +53,8 @@ namespace {
 namespace fs = std::filesystem;
 using Keys = std::vector<std::string_view>;
 
-constexpr std::string_view kTableSections[] = {"run", "model", "output", "contact", "fault"};
+constexpr std::string_view kTableSections[] = {"run",     "model", "output",
+                                               "contact", "fault", "checkpoint"};
 constexpr std::string_view kArraySections[] = {"material",    "body",        "constraint",
                                                "traction",    "probe",       "contact_law",
                                                "interface",   "sensors",     "stage"};
@@ -346,6 +351,16 @@ void read_output(const Entry& e, OutputSpec& out) {
   out.energy = e.boolean("energy").value_or(out.energy);
 }
 
+void read_checkpoint(const Entry& e, CheckpointSpec& c) {
+  e.check_keys("[checkpoint]", {"file", "every_steps", "every_wall"});
+  c.file = e.string("file").value_or(c.file);
+  c.every_steps = e.integer("every_steps").value_or(c.every_steps);
+  e.check(c.every_steps >= 0, "every_steps", "must be >= 0 (0: no checkpoints by step count)");
+  c.every_wall = e.quantity("every_wall", kTime, c.every_wall);
+  e.check(c.every_wall >= 0 && c.every_wall <= 1e9, "every_wall",
+          "must satisfy 0 <= every_wall <= 1e9 s (0: no checkpoints by wall-clock time)");
+}
+
 // `name` must be a [[material]] of the scene; the error lists the ones there are.
 void require_material(const Entry& e, std::string_view key, const std::string& name,
                       const std::vector<MaterialSpec>& materials) {
@@ -639,7 +654,8 @@ void read_fault(const Entry& e, FaultSpec& f) {
 
 StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {
   e.check_keys("[[stage]]", {"name", "duration", "settle", "settle_ratio", "min_duration",
-                             "interface", "normal_force", "force_tolerance"});
+                             "interface", "normal_force", "force_tolerance", "series_every",
+                             "snapshot_every"});
   StageSpec st;
   st.line = e.line();
   st.name = entry_name(e, "stage", seen);
@@ -659,6 +675,12 @@ StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {
   st.force_tolerance = e.quantity("force_tolerance", kDimensionless, st.force_tolerance);
   e.check(st.force_tolerance > 0 && st.force_tolerance < 1, "force_tolerance",
           "must satisfy 0 < force_tolerance < 1");
+  st.series_every = e.integer("series_every");
+  if (st.series_every) e.check(*st.series_every >= 1, "series_every", "must be >= 1");
+  st.snapshot_every = e.integer("snapshot_every");
+  if (st.snapshot_every)
+    e.check(*st.snapshot_every >= 0, "snapshot_every",
+            "must be >= 0 (0: no snapshots during the stage)");
   return st;
 }
 
@@ -771,6 +793,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   SceneSpec spec;
   spec.path = path;
   spec.text = text;
+  spec.overrides = overrides;
   spec.name =
       from_string || fs::path(path).stem().empty() ? "scene" : fs::path(path).stem().string();
 
@@ -793,6 +816,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   read_run(section("run"), spec.run);
   read_model(section("model"), spec.model);
   read_output(section("output"), spec.output);
+  read_checkpoint(section("checkpoint"), spec.checkpoint);
   spec.contact.present = root.contains("contact");
   read_contact(section("contact"), spec.contact);
   spec.fault.present = root.contains("fault");

@@ -35,6 +35,16 @@ struct OutputSpec {
   bool energy = true;                  // track the energy balance
 };
 
+// Checkpoints: the complete state for a bitwise continuation (engine/checkpoint), written every
+// `every_steps` steps and/or every `every_wall` seconds of wall-clock time (0: off), and always
+// on SIGINT/SIGTERM. Each write replaces FILE atomically and keeps the one before as the
+// "previous" checkpoint (FILE's stem + ".prev").
+struct CheckpointSpec {
+  std::string file;                    // empty: beside the results file, RESULTS.checkpoint.h5
+  std::int64_t every_steps = 0;        // steps between checkpoints (0: off)
+  double every_wall = 0;               // wall-clock seconds between checkpoints (0: off)
+};
+
 struct MaterialSpec {
   std::string name;
   double density = 0, young = 0, poisson = 0, damping_ratio = 0;
@@ -104,6 +114,9 @@ struct StageSpec {
   double normal_force = 0;
   double force_tolerance = 0.05;
   int line = 0;
+  // Output rates while the stage runs, counted from its first step; absent: [output]'s.
+  std::optional<std::int64_t> series_every = std::nullopt;    // >= 1
+  std::optional<std::int64_t> snapshot_every = std::nullopt;  // >= 0 (0: none in the stage)
 };
 
 // A probe records one node's channels in the time series (/probes/NAME/{x,y,vx,vy}).
@@ -176,10 +189,12 @@ struct SensorSpec {
 struct SceneSpec {
   std::string path;      // file the scene came from ("<string>" for text)
   std::string text;      // the scene text as read (stored in the output metadata)
+  std::vector<std::string> overrides;  // the --set overrides applied to it, in order
   std::string name;      // file stem
   RunSpec run;
   ModelSpec model;
   OutputSpec output;
+  CheckpointSpec checkpoint;
   std::vector<MaterialSpec> materials;
   std::vector<BodySpec> bodies;
   std::vector<ConstraintSpec> constraints;

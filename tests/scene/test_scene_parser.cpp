@@ -357,7 +357,7 @@ point = ["0 mm", "24 mm"]
           "poisson, damping");
     CHECK(has(error_of(kMinimal + "[solver]\ntol = 1\n"),
               "scene.toml:16: unknown section [solver]; valid sections: [run], [model], [output], "
-              "[contact], [fault], [[material]], [[body]]"));
+              "[contact], [fault], [checkpoint], [[material]], [[body]]"));
     CHECK(has(error_of("[run]\nsteps = 10\nx = [1,\n"), "scene.toml:3:9: TOML syntax error: "));
     CHECK(error_of(replaced(kMinimal, "\"2.5 MPa\"", "\"2.5 m\"")) ==
           "scene.toml:7: key 'material.rubber.young': \"2.5 m\" has dimension m but a pressure "
