@@ -1,17 +1,21 @@
-// The gouge command line: run, check and graph a scene. Exit codes: 0 success, 2 bad input,
-// 3 numerical failure.
+// The gouge command line: run, resume, check and graph a scene. Exit codes: 0 success (also a
+// clean stop on SIGINT/SIGTERM, with a checkpoint), 2 bad input, 3 numerical failure.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
 #include <array>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
+#include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/simulation.hpp"
@@ -19,6 +23,32 @@
 namespace {
 
 using namespace gouge;
+
+// Set by SIGINT/SIGTERM; the run loop polls it after every step and stops with a checkpoint.
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set in a signal handler");
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
+
+// SA_RESETHAND: a second SIGINT/SIGTERM ends the process at once (the default action).
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
 
 std::string json_escape(const std::string& s) {
   std::string o;
@@ -120,7 +150,8 @@ int run_main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string scene;
   std::vector<std::string> sets;
-  std::string output;
+  std::string output, resume_from, checkpoint;
+  std::optional<std::int64_t> stop_after;
   int threads = 0;
   bool json = false, dot = false, quiet = false;
   auto add_common = [&](CLI::App* sub) {
@@ -132,6 +163,24 @@ int run_main(int argc, char** argv) {
   run->add_option("-o,--output", output, "results file (HDF5; default from the scene)");
   run->add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", quiet, "no progress lines");
+  auto add_run_options = [&](CLI::App* sub) {
+    sub->add_option("--checkpoint", checkpoint,
+                    "checkpoint file (default: [checkpoint] file, else RESULTS.checkpoint.h5)");
+    sub->add_option("--stop-after", stop_after,
+                    "stop cleanly with a checkpoint once this many steps are done in all")
+        ->check(CLI::NonNegativeNumber);
+  };
+  add_run_options(run);
+  run->add_option("--resume", resume_from,
+                  "continue from this checkpoint (same scene and --set) into its results file");
+  auto* resume = app.add_subcommand(
+      "resume", "continue a run from a checkpoint (its scene and --set, its results file)");
+  resume->add_option("checkpoint", resume_from, "checkpoint file (HDF5)")->required();
+  resume->add_option("-o,--output", output, "results file to continue (default: the run's)");
+  resume->add_option("--threads", threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  resume->add_flag("-q,--quiet", quiet, "no progress lines");
+  add_run_options(resume);
   auto* check = app.add_subcommand("check", "validate and build a scene without stepping");
   add_common(check);
   check->add_flag("--json", json, "print the report as JSON");
@@ -145,7 +194,20 @@ int run_main(int argc, char** argv) {
   }
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   try {
-    const SceneSpec spec = parse_scene_file(scene, sets);
+    const bool running = run->parsed() || resume->parsed();
+    if (running) install_stop_handlers();
+    std::optional<CheckpointHeader> from;
+    if (!resume_from.empty()) from = read_checkpoint_header(resume_from);
+    const SceneSpec spec = resume->parsed() ? parse_scene_file(from->scene_path, from->overrides)
+                                            : parse_scene_file(scene, sets);
+    if (from) {  // refuse a checkpoint of another build or scene before building this one
+      CheckpointHeader expected;
+      expected.build = build_id();
+      expected.scene_path = spec.path;
+      expected.overrides = spec.overrides;
+      expected.scene_hash = scene_hash(spec);
+      check_checkpoint_fits(resume_from, *from, expected);
+    }
     if (graph->parsed()) {
       const Simulation sim(spec);
       const auto specs = sim.graph_specs();
@@ -173,9 +235,14 @@ int run_main(int argc, char** argv) {
                               static_cast<std::size_t>(nthreads));
     Simulation sim(spec);
     RunOptions opt;
-    opt.output_path = !output.empty() ? output
-                      : !spec.output.file.empty() ? spec.output.file
-                                                  : spec.name + ".h5";
+    opt.output_path = !output.empty()                  ? output
+                      : from && !from->results_path.empty() ? from->results_path
+                      : !spec.output.file.empty()         ? spec.output.file
+                                                          : spec.name + ".h5";
+    opt.resume_from = resume_from;
+    opt.checkpoint_path = checkpoint;
+    opt.stop = &g_stop;
+    opt.stop_after = stop_after;
     std::ostringstream cmd;
     for (int i = 0; i < argc; ++i) cmd << (i ? " " : "") << argv[i];
     opt.command_line = cmd.str();
@@ -185,6 +252,18 @@ int run_main(int argc, char** argv) {
                  spec.path, sim.world().nodes.size(), sim.world().elements.size(), sim.budget().dt,
                  sim.budget().safety(), sim.planned_steps(), nthreads);
     const RunSummary s = sim.run(opt);
+    if (s.interrupted) {
+      const char* why = g_signal == SIGINT    ? "SIGINT"
+                        : g_signal == SIGTERM ? "SIGTERM"
+                                              : "--stop-after";
+      const std::string ckpt = std::filesystem::absolute(s.checkpoint).string();
+      spdlog::info("stopped ({}) at step {} (t = {:.6g} s); results so far: {}", why, s.steps,
+                   static_cast<double>(s.steps) * sim.budget().dt,
+                   std::filesystem::absolute(opt.output_path).string());
+      spdlog::info("checkpoint written: {}", ckpt);
+      spdlog::info("to continue: gouge resume {}", shell_quote(ckpt));
+      return kExitOk;
+    }
     spdlog::info("done: {} steps in {:.2f} s ({:.0f} steps/s), worst energy balance error {:.3g}",
                  s.steps, s.wall_seconds, s.steps_per_second, s.worst_balance_error);
     spdlog::info("results: {}", std::filesystem::absolute(opt.output_path).string());

@@ -1,6 +1,7 @@
 // A simulation: the built world, the systems the scene calls for (and why), the step graph,
-// and the step loop with output, progress and numerical guards.
+// and the step loop with output, progress, checkpoints, clean stops and numerical guards.
 #pragma once
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -29,15 +30,29 @@ struct RunOptions {
   std::string command_line;
   int threads = 1;
   bool progress = true;           // progress lines on runs over a few seconds
-  std::optional<Step> max_steps;  // stop early (tests)
+  std::optional<Step> max_steps;  // end the run after this many steps in all (tests)
+  // Checkpoint file; empty: [checkpoint] file, else beside the results file
+  // (RESULTS.checkpoint.h5), else none (no output, no checkpoints).
+  std::string checkpoint_path;
+  // Continue the run from this checkpoint (written by this build for this scene): the state
+  // is restored and the results file (output_path) is continued from the checkpoint's row.
+  std::string resume_from;
+  // Polled after every step; when it becomes true the run stops cleanly: the step in progress
+  // finishes, a checkpoint is written, the results file is flushed (SIGINT/SIGTERM).
+  const std::atomic<bool>* stop = nullptr;
+  std::optional<Step> stop_after;  // stop the same way once this many steps are done
 };
 
 struct RunSummary {
-  Step steps = 0;
-  double wall_seconds = 0;
+  Step steps = 0;                   // steps done in all (including those before a resume)
+  Step first_step = 0;              // the step this session started from (0 unless resumed)
+  double wall_seconds = 0;          // this session
   double steps_per_second = 0;
   double worst_balance_error = 0;  // largest |E - (E0 + W - D)| over the largest energy term
   std::vector<double> stage_begin;  // s, the time each stage began (stages run in order)
+  bool interrupted = false;         // stopped by RunOptions::stop or stop_after
+  std::string checkpoint;           // the last checkpoint written ("" if none)
+  std::size_t checkpoints = 0;      // checkpoints written this session
 };
 
 class Simulation {
@@ -55,9 +70,12 @@ class Simulation {
   std::vector<GraphNodeSpec> graph_specs() const;
   std::vector<std::string> system_names() const;
 
-  // Advances one step (runs the graph once). Throws NumericalError if a guard trips.
+  // Advances one step (runs the graph once); the state is a time-series sample when the
+  // step counter is on the current output rate. Throws NumericalError if a guard trips.
   void step();
-  // Runs the planned steps, writing output; throws NumericalError (after flushing output).
+  // Runs the planned steps (or continues from options.resume_from), writing output and
+  // checkpoints; returns early, with a checkpoint, when asked to stop. Throws NumericalError
+  // (after flushing output), InputError for a checkpoint or results file that does not fit.
   RunSummary run(const RunOptions& options);
 
   // Seconds spent per system (system_names() order) since the last reset.
@@ -72,8 +90,11 @@ class Simulation {
 
  private:
   void check_guards() const;
-  // Starts stage s at time t: its staged constraints and loads switch on.
+  // Starts stage s at time t (the current step): its staged constraints and loads switch on
+  // and its output rates apply from this step.
   void begin_stage(std::size_t s, double t);
+  // The output rates of stage s (the [output] ones without stages), counted from `first_step`.
+  void set_output_rates(std::size_t s, Step first_step);
 
   SceneSpec spec_;
   BuiltScene built_;
@@ -83,6 +104,12 @@ class Simulation {
   Sensors* sensors_ = nullptr;
   std::unique_ptr<StepGraph> graph_;
   mutable double energy_scale_ = 0;
+  // Output rates in force: a sample every sample_every_ steps and a snapshot every
+  // snapshot_every_ (0: none), both counted from rate_origin_ (the current stage's first step).
+  Step rate_origin_ = 0;
+  Step sample_every_ = spec_.output.series_every;
+  Step snapshot_every_ = spec_.output.snapshot_every;
+  bool sampled_ = false;  // the last step() took a sample
 };
 
 }  // namespace gouge

@@ -21,6 +21,8 @@ struct StepContext {
   Step step = 0;     // the step being taken: state goes from step to step + 1
   double time = 0;   // s, time of the state at `step`
   double dt = 0;     // s
+  bool sample = true;  // the state at `step` is a time-series sample: sampling systems
+                       // (energy, probes, sensors) run; the run loop sets it per stage rate
 };
 
 class System {

@@ -7,8 +7,8 @@
 
 namespace gouge {
 
-Energy::Energy(World& world, std::vector<ForceChannel> channels, Step every)
-    : world_(world), channels_(std::move(channels)), every_(every < 1 ? 1 : every) {}
+Energy::Energy(World& world, std::vector<ForceChannel> channels)
+    : world_(world), channels_(std::move(channels)) {}
 
 Access Energy::access() const {
   Access a;
@@ -22,7 +22,7 @@ Access Energy::access() const {
 }
 
 void Energy::run(const StepContext& ctx) {
-  if (ctx.step % every_ != 0) return;
+  if (!ctx.sample) return;
   World& w = world_;
   const auto& v = w.nodes.velocity;
   const double* m = w.nodes.mass.data();

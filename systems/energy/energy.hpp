@@ -1,5 +1,6 @@
 // Energy: kinetic and strain energy of the state at step n, and the accumulated work of loads
-// and prescribed motion and viscous dissipation, every `every` steps (PHYSICS.md section 8).
+// and prescribed motion and viscous dissipation, on sample steps (StepContext::sample;
+// PHYSICS.md section 8).
 // Runs after the force systems and before Integration (it needs f_n and v_{n-1/2}).
 #pragma once
 #include <vector>
@@ -11,7 +12,7 @@ namespace gouge {
 
 class Energy final : public System {
  public:
-  Energy(World& world, std::vector<ForceChannel> channels, Step every);
+  Energy(World& world, std::vector<ForceChannel> channels);
   std::string_view name() const override { return "energy"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
@@ -19,7 +20,6 @@ class Energy final : public System {
  private:
   World& world_;
   std::vector<ForceChannel> channels_;
-  Step every_;
 };
 
 }  // namespace gouge

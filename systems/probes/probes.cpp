@@ -3,10 +3,9 @@
 
 namespace gouge {
 
-Probes::Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceChannel> channels,
-               Step every)
+Probes::Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceChannel> channels)
     : world_(world), probes_(std::move(probes)), channels_(std::move(channels)),
-      every_(every < 1 ? 1 : every), values_(4 * probes_.size(), 0.0) {}
+      values_(4 * probes_.size(), 0.0) {}
 
 Access Probes::access() const {
   Access a;
@@ -17,7 +16,7 @@ Access Probes::access() const {
 }
 
 void Probes::run(const StepContext& ctx) {
-  if (ctx.step % every_ != 0) return;
+  if (!ctx.sample) return;
   const auto& n = world_.nodes;
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const auto i = static_cast<std::size_t>(probes_[k].node);

@@ -1,4 +1,4 @@
-// Probes: position and velocity of chosen nodes at step n, every `every` steps, for the time
+// Probes: position and velocity of chosen nodes at step n, on sample steps, for the time
 // series. Velocity is the synchronised v_n = v_{n-1/2} + dt/2 f_n / m, like the energy.
 #pragma once
 #include <string>
@@ -16,8 +16,7 @@ struct ProbePoint {
 
 class Probes final : public System {
  public:
-  Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceChannel> channels,
-         Step every);
+  Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceChannel> channels);
   std::string_view name() const override { return "probes"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
@@ -29,7 +28,6 @@ class Probes final : public System {
   World& world_;
   std::vector<ProbePoint> probes_;
   std::vector<ForceChannel> channels_;
-  Step every_;
   std::vector<double> values_;
 };
 

@@ -29,10 +29,8 @@ bool locate_sensor(const World& w, BodyId b, double x, double y, SensorRow& row)
   return true;
 }
 
-Sensors::Sensors(World& world, std::vector<SensorRow> rows, std::vector<ForceChannel> channels,
-                 Step every)
-    : world_(world), rows_(std::move(rows)), channels_(std::move(channels)),
-      every_(every < 1 ? 1 : every) {
+Sensors::Sensors(World& world, std::vector<SensorRow> rows, std::vector<ForceChannel> channels)
+    : world_(world), rows_(std::move(rows)), channels_(std::move(channels)) {
   for (const auto& r : rows_) values_.emplace_back(4 * r.nodes.size(), 0.0);
 }
 
@@ -45,7 +43,7 @@ Access Sensors::access() const {
 }
 
 void Sensors::run(const StepContext& ctx) {
-  if (ctx.step % every_ != 0) return;
+  if (!ctx.sample) return;
   const auto& n = world_.nodes;
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     const SensorRow& row = rows_[r];

@@ -1,5 +1,5 @@
 // Sensors: points fixed in a body's material, each interpolated in its host triangle with the
-// barycentric weights of its reference position; every `every` steps they record displacement
+// barycentric weights of its reference position; on sample steps they record displacement
 // and velocity (the synchronised v_n = v_{n-1/2} + dt/2 f_n / m) per sensor row.
 #pragma once
 #include <array>
@@ -26,8 +26,7 @@ bool locate_sensor(const World& w, BodyId b, double x, double y, SensorRow& row)
 
 class Sensors final : public System {
  public:
-  Sensors(World& world, std::vector<SensorRow> rows, std::vector<ForceChannel> channels,
-          Step every);
+  Sensors(World& world, std::vector<SensorRow> rows, std::vector<ForceChannel> channels);
   std::string_view name() const override { return "sensors"; }
   Access access() const override;
   void run(const StepContext& ctx) override;
@@ -39,7 +38,6 @@ class Sensors final : public System {
   World& world_;
   std::vector<SensorRow> rows_;
   std::vector<ForceChannel> channels_;
-  Step every_;
   std::vector<std::vector<double>> values_;
 };
 

@@ -47,7 +47,7 @@ TEST_SUITE("sensors") {
     row.name = "direct";
     for (double x : {0.0123, 0.05, 0.0999})
       REQUIRE(locate_sensor(w, BodyId(0), x, 0.01, row));
-    Sensors s(w, {row}, {ForceChannel::Internal}, 1);
+    Sensors s(w, {row}, {ForceChannel::Internal});
     double worst = 0;
     for (Step n = 0; n < 200; ++n) {
       s.run({w.clock.step, w.clock.time(), w.clock.dt});

@@ -1,0 +1,623 @@
+// Checkpoint files with the HDF5 C API. One list of the world's evolving state
+// (visit_world_state) drives both the writer and the reader, so the two cannot drift apart.
+//
+// Layout: attributes on / (format, build, scene_path, scene_hash, world_hash, results_path,
+// step, time, dt, threads); /header/{scene_text, overrides}; /state/... one 1-D dataset per
+// column or scalar of the world (names as in visit_world_state); /run/... the cursor.
+#include "engine/checkpoint/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string_view>
+#include <type_traits>
+
+#include "engine/errors.hpp"
+#include "engine/output/h5_handle.hpp"
+
+namespace gouge {
+
+namespace {
+
+namespace fs = std::filesystem;
+using h5::Handle;
+
+constexpr const char* kFormat = "gouge checkpoint 1";
+
+// FNV-1a, 64 bit: a fast fingerprint (not a cryptographic hash).
+struct Fnv {
+  std::uint64_t h = 14695981039346656037ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  }
+  template <class T>
+  void column(const std::vector<T>& v) {
+    const std::uint64_t n = v.size();
+    bytes(&n, sizeof n);
+    if (!v.empty()) bytes(v.data(), v.size() * sizeof(T));
+  }
+  template <class T>
+  void value(const T& v) { bytes(&v, sizeof v); }
+  std::string hex() const {
+    char buf[24];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+  }
+};
+
+template <class T>
+struct H5Of;
+template <> struct H5Of<double> {
+  static hid_t memory() { return H5T_NATIVE_DOUBLE; }
+  static hid_t file() { return H5T_IEEE_F64LE; }
+};
+template <> struct H5Of<std::int64_t> {
+  static hid_t memory() { return H5T_NATIVE_INT64; }
+  static hid_t file() { return H5T_STD_I64LE; }
+};
+template <> struct H5Of<std::int32_t> {
+  static hid_t memory() { return H5T_NATIVE_INT32; }
+  static hid_t file() { return H5T_STD_I32LE; }
+};
+template <> struct H5Of<std::int16_t> {
+  static hid_t memory() { return H5T_NATIVE_INT16; }
+  static hid_t file() { return H5T_STD_I16LE; }
+};
+template <> struct H5Of<std::int8_t> {
+  static hid_t memory() { return H5T_NATIVE_INT8; }
+  static hid_t file() { return H5T_STD_I8LE; }
+};
+template <> struct H5Of<std::uint8_t> {
+  static hid_t memory() { return H5T_NATIVE_UINT8; }
+  static hid_t file() { return H5T_STD_U8LE; }
+};
+
+// The element type of a column: T for std::vector<T>, double for std::vector<array<double, N>>.
+template <class T>
+struct ColumnOf {
+  using Scalar = T;
+  static constexpr std::size_t width = 1;
+};
+template <std::size_t N>
+struct ColumnOf<std::array<double, N>> {
+  using Scalar = double;
+  static constexpr std::size_t width = N;
+};
+
+// Every piece of the world that changes during a run, with its name in /state. `fixed` columns
+// have the size the freshly built world gives them (optional columns may be empty);
+// `variable` ones (the contact pairs) take the size stored. What is not here is either fixed
+// by the scene (reference mesh, masses, material constants, tables) or scratch that every step
+// overwrites before reading it: element and pair force slots, the guards (never tripped at a
+// checkpoint), the systems' block sums and search grids, and the probe and sensor samples
+// (recomputed on each sample step). No random numbers are drawn after the scene is built.
+template <class W, class V>
+void visit_world_state(W& w, V& v) {
+  v.scalar("clock/step", w.clock.step);
+  auto& n = w.nodes;
+  v.fixed("node/position_x", n.position.x);
+  v.fixed("node/position_y", n.position.y);
+  v.fixed("node/velocity_x", n.velocity.x);
+  v.fixed("node/velocity_y", n.velocity.y);
+  // Force columns are rewritten by their systems every step; kept so a system that runs at a
+  // cadence (and leaves its column standing between runs) continues exactly too.
+  for (std::size_t c = 0; c < kForceChannelCount; ++c) {
+    // "node.force_internal" -> "node/force_internal"
+    const std::string_view resource = kForceChannelResource[c];
+    const std::string name = "node/" + std::string(resource.substr(resource.find('.') + 1));
+    v.fixed(name + "_x", n.force[c].x);
+    v.fixed(name + "_y", n.force[c].y);
+  }
+  v.fixed("node/work", n.work);
+  v.fixed("element/dissipated", w.elements.dissipated);
+  v.fixed("constraint/start", w.constraints.start);
+  v.fixed("traction/start", w.tractions.start);
+  auto& e = w.energy;
+  v.scalar("energy/kinetic", e.kinetic);
+  v.scalar("energy/strain", e.strain);
+  v.scalar("energy/external_work", e.external_work);
+  v.scalar("energy/viscous", e.viscous);
+  v.scalar("energy/contact", e.contact);
+  v.scalar("energy/friction", e.friction);
+  v.scalar("energy/initial_total", e.initial_total);
+  v.scalar("energy/sampled_step", e.sampled_step);
+  auto& c = w.contact;
+  v.scalar("contact/margin", c.margin);
+  v.fixed("contact/ref_x", c.ref_x);
+  v.fixed("contact/ref_y", c.ref_y);
+  v.scalar("contact/detections", c.detections);
+  v.scalar("contact/late_detections", c.late_detections);
+  v.scalar("contact/last_detection_step", c.last_detection_step);
+  v.scalar("contact/friction_dissipated", c.friction_dissipated);
+  v.fixed("contact/interface_force", c.interface_force);
+  auto& p = w.pairs;
+  v.variable("pairs/a", p.a);
+  v.variable("pairs/b", p.b);
+  v.variable("pairs/slip", p.slip);
+  v.variable("pairs/law", p.law);
+  v.variable("pairs/interface", p.interface);
+  v.variable("pairs/b_side", p.b_side);
+  v.fixed("pairs/node_slots_offset", p.node_slots.offset);
+  v.variable("pairs/node_slots", p.node_slots.slot);
+}
+
+template <class C, class V>
+void visit_cursor(C& c, V& v) {
+  v.scalar("stage", c.stage);
+  v.scalar("stage_first_step", c.stage_first_step);
+  v.scalar("stage_ke_max", c.stage_ke_max);
+  v.variable("stage_begin", c.stage_begin);
+  v.scalar("rows", c.rows);
+  v.scalar("snapshots", c.snapshots);
+  v.scalar("worst_residual", c.worst_residual);
+  v.scalar("energy_scale", c.energy_scale);
+  v.scalar("wall_seconds", c.wall_seconds);
+  v.variable("system_seconds", c.system_seconds);
+}
+
+// Common HDF5 plumbing of the writer and the reader; failures name the file.
+struct File {
+  std::string path;
+  Handle file;
+
+  [[noreturn]] void io_fail(const std::string& what) const {
+    const std::string detail = h5::error_detail();
+    throw std::runtime_error("checkpoint '" + path + "': " + what + " failed" +
+                             (detail.empty() ? std::string() : " (" + detail + ")"));
+  }
+  [[noreturn]] void bad(const std::string& what) const {
+    throw InputError("checkpoint '" + path + "': " + what);
+  }
+  Handle string_type() const {
+    Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
+    if (!t.valid() || H5Tset_size(t.get(), H5T_VARIABLE) < 0 ||
+        H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0)
+      io_fail("making the string type");
+    return t;
+  }
+};
+
+struct Writer : File {
+  hid_t group = H5I_INVALID_HID;  // where datasets go
+
+  Handle make_group(const char* name) {
+    Handle lp(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    H5Pset_create_intermediate_group(lp.get(), 1);
+    Handle g(H5Gcreate2(file.get(), name, lp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!g.valid()) io_fail(std::string("creating group ") + name);
+    return g;
+  }
+
+  template <class T>
+  void write(const std::string& name, const T* data, std::size_t count) {
+    const hsize_t dims = count;
+    Handle space(H5Screate_simple(1, &dims, nullptr), H5Sclose);
+    Handle lp(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    H5Pset_create_intermediate_group(lp.get(), 1);
+    Handle ds(H5Dcreate2(group, name.c_str(), H5Of<T>::file(), space.get(), lp.get(), H5P_DEFAULT,
+                         H5P_DEFAULT),
+              H5Dclose);
+    if (!ds.valid()) io_fail("creating dataset " + name);
+    if (count > 0 && H5Dwrite(ds.get(), H5Of<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+      io_fail("writing dataset " + name);
+  }
+  template <class T>
+  void scalar(const std::string& name, const T& x) { write(name, &x, 1); }
+  template <class T>
+  void fixed(const std::string& name, const std::vector<T>& v) {
+    using S = typename ColumnOf<T>::Scalar;
+    write(name, reinterpret_cast<const S*>(v.data()), v.size() * ColumnOf<T>::width);
+  }
+  template <class T>
+  void variable(const std::string& name, const std::vector<T>& v) { fixed(name, v); }
+
+  void attribute(const char* name, const std::string& value) {
+    Handle type = string_type();
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle a(H5Acreate2(file.get(), name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose);
+    const char* text = value.c_str();
+    if (!a.valid() || H5Awrite(a.get(), type.get(), &text) < 0)
+      io_fail(std::string("writing attribute ") + name);
+  }
+  template <class T>
+  void attribute(const char* name, T value) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle a(H5Acreate2(file.get(), name, H5Of<T>::file(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose);
+    if (!a.valid() || H5Awrite(a.get(), H5Of<T>::memory(), &value) < 0)
+      io_fail(std::string("writing attribute ") + name);
+  }
+  void strings(const char* name, const std::vector<std::string>& values) {
+    Handle type = string_type();
+    const hsize_t dims = values.size();
+    Handle space(H5Screate_simple(1, &dims, nullptr), H5Sclose);
+    Handle ds(H5Dcreate2(group, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                         H5P_DEFAULT),
+              H5Dclose);
+    std::vector<const char*> p;
+    for (const auto& s : values) p.push_back(s.c_str());
+    if (!ds.valid() ||
+        (!p.empty() && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0))
+      io_fail(std::string("writing dataset ") + name);
+  }
+};
+
+struct Reader : File {
+  hid_t group = H5I_INVALID_HID;
+
+  Handle open_group(const char* name) const {
+    if (H5Lexists(file.get(), name, H5P_DEFAULT) <= 0) bad(std::string("has no group ") + name);
+    Handle g(H5Gopen2(file.get(), name, H5P_DEFAULT), H5Gclose);
+    if (!g.valid()) bad(std::string("cannot open group ") + name);
+    return g;
+  }
+
+  // Opens `name` and checks it is 1-D of type T; returns its length. Its stored bytes must
+  // cover the length, so a corrupt size cannot make the reader allocate beyond the file.
+  template <class T>
+  std::pair<Handle, std::size_t> open(const std::string& name) const {
+    // Each level must exist before the next is looked up (HDF5 fails on a missing one).
+    for (std::size_t s = name.find('/'); s != std::string::npos; s = name.find('/', s + 1))
+      if (H5Lexists(group, name.substr(0, s).c_str(), H5P_DEFAULT) <= 0)
+        bad("has no group " + name.substr(0, s));
+    if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) bad("has no dataset " + name);
+    Handle ds(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds.valid()) bad("cannot open dataset " + name);
+    Handle type(H5Dget_type(ds.get()), H5Tclose);
+    if (!type.valid() || H5Tget_class(type.get()) != H5Tget_class(H5Of<T>::file()) ||
+        H5Tget_size(type.get()) != sizeof(T) ||
+        (std::is_integral_v<T> && H5Tget_sign(type.get()) != H5Tget_sign(H5Of<T>::file())))
+      bad("dataset " + name + " has the wrong type");
+    Handle space(H5Dget_space(ds.get()), H5Sclose);
+    hsize_t dims = 0;
+    if (!space.valid() || H5Sget_simple_extent_ndims(space.get()) != 1 ||
+        H5Sget_simple_extent_dims(space.get(), &dims, nullptr) < 0)
+      bad("dataset " + name + " is not a 1-D array");
+    if (dims > (hsize_t{1} << 34) || H5Dget_storage_size(ds.get()) < dims * sizeof(T))
+      bad("dataset " + name + " is truncated or corrupt (" + std::to_string(dims) + " values)");
+    return {std::move(ds), static_cast<std::size_t>(dims)};
+  }
+
+  template <class T>
+  void read_into(const Handle& ds, const std::string& name, T* data, std::size_t count) const {
+    if (count > 0 && H5Dread(ds.get(), H5Of<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+      bad("cannot read dataset " + name);
+  }
+  template <class T>
+  void scalar(const std::string& name, T& x) const {
+    auto [ds, n] = open<T>(name);
+    if (n != 1) bad("dataset " + name + " has " + std::to_string(n) + " values, expected 1");
+    read_into(ds, name, &x, 1);
+  }
+  template <class T>
+  void fixed(const std::string& name, std::vector<T>& v) const {
+    using S = typename ColumnOf<T>::Scalar;
+    constexpr std::size_t k = ColumnOf<T>::width;
+    auto [ds, n] = open<S>(name);
+    if (n != v.size() * k)
+      bad("dataset " + name + " has " + std::to_string(n) + " values, the scene's world has " +
+          std::to_string(v.size() * k) + ": it was written for another scene");
+    read_into(ds, name, reinterpret_cast<S*>(v.data()), n);
+  }
+  template <class T>
+  void variable(const std::string& name, std::vector<T>& v) const {
+    using S = typename ColumnOf<T>::Scalar;
+    constexpr std::size_t k = ColumnOf<T>::width;
+    auto [ds, n] = open<S>(name);
+    if (n % k != 0) bad("dataset " + name + " has " + std::to_string(n) + " values, not rows of " + std::to_string(k));
+    v.resize(n / k);
+    read_into(ds, name, reinterpret_cast<S*>(v.data()), n);
+  }
+
+  std::string attribute(const char* name) const {
+    if (H5Aexists(file.get(), name) <= 0) bad(std::string("has no attribute ") + name);
+    Handle a(H5Aopen(file.get(), name, H5P_DEFAULT), H5Aclose);
+    Handle ftype(H5Aget_type(a.get()), H5Tclose);
+    if (!ftype.valid() || H5Tget_class(ftype.get()) != H5T_STRING ||
+        H5Tis_variable_str(ftype.get()) <= 0)
+      bad(std::string("attribute ") + name + " is not a string");
+    Handle type = string_type();
+    char* text = nullptr;
+    if (H5Aread(a.get(), type.get(), &text) < 0) bad(std::string("cannot read attribute ") + name);
+    std::string s = text ? text : "";
+    H5free_memory(text);
+    return s;
+  }
+  template <class T>
+  T number(const char* name) const {
+    if (H5Aexists(file.get(), name) <= 0) bad(std::string("has no attribute ") + name);
+    Handle a(H5Aopen(file.get(), name, H5P_DEFAULT), H5Aclose);
+    Handle space(H5Aget_space(a.get()), H5Sclose);
+    T value{};
+    if (H5Sget_simple_extent_npoints(space.get()) != 1 ||
+        H5Aread(a.get(), H5Of<T>::memory(), &value) < 0)
+      bad(std::string("cannot read attribute ") + name);
+    return value;
+  }
+  std::vector<std::string> strings(const char* name, std::size_t max) const {
+    if (H5Lexists(group, name, H5P_DEFAULT) <= 0) bad(std::string("has no dataset ") + name);
+    Handle ds(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+    Handle ftype(H5Dget_type(ds.get()), H5Tclose);
+    Handle space(H5Dget_space(ds.get()), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+    if (!ftype.valid() || H5Tget_class(ftype.get()) != H5T_STRING ||
+        H5Tis_variable_str(ftype.get()) <= 0 || n < 0 || static_cast<std::size_t>(n) > max)
+      bad(std::string("dataset ") + name + " is not a list of at most " + std::to_string(max) +
+          " strings");
+    Handle type = string_type();
+    std::vector<char*> p(static_cast<std::size_t>(n), nullptr);
+    if (n > 0 && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
+      bad(std::string("cannot read dataset ") + name);
+    std::vector<std::string> out;
+    for (char* s : p) out.emplace_back(s ? s : "");
+    if (n > 0) H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, p.data());
+    return out;
+  }
+};
+
+void fsync_path(const std::string& path, bool directory) {
+  const int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) throw std::runtime_error("checkpoint: cannot open '" + path + "' to sync it");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0 && !directory) throw std::runtime_error("checkpoint: fsync of '" + path + "' failed");
+}
+
+std::string with_stem_suffix(const std::string& path, const std::string& suffix) {
+  const fs::path p(path);
+  const std::string ext = p.has_extension() ? p.extension().string() : std::string(".h5");
+  return (p.parent_path() / (p.stem().string() + suffix + ext)).string();
+}
+
+}  // namespace
+
+std::string build_id() {
+  static const std::string id = [] {
+    Fnv f;
+    std::ifstream exe("/proc/self/exe", std::ios::binary);
+    std::array<char, 1 << 16> buf{};
+    bool any = false;
+    while (exe) {
+      exe.read(buf.data(), buf.size());
+      if (exe.gcount() > 0) f.bytes(buf.data(), static_cast<std::size_t>(exe.gcount())), any = true;
+    }
+    return std::string(GOUGE_VERSION) + " (executable " + (any ? f.hex() : "unknown") + ")";
+  }();
+  return id;
+}
+
+std::string scene_hash(const SceneSpec& spec) {
+  Fnv f;
+  f.bytes(spec.text.data(), spec.text.size());
+  for (const auto& o : spec.overrides) {
+    f.bytes("", 1);
+    f.bytes(o.data(), o.size());
+  }
+  return f.hex();
+}
+
+std::string world_fingerprint(const World& w) {
+  Fnv f;
+  const auto& n = w.nodes;
+  f.column(n.reference.x);
+  f.column(n.reference.y);
+  f.column(n.mass);
+  f.column(n.inv_mass);
+  f.column(n.fixed);
+  const auto& e = w.elements;
+  for (const auto& c : e.node) f.column(c);
+  f.column(e.area0);
+  f.column(e.mu);
+  f.column(e.lambda);
+  f.column(e.eta);
+  f.column(e.boundary);
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    f.bytes(w.bodies.name[b].data(), w.bodies.name[b].size());
+    f.value(w.bodies.node_begin[b]);
+    f.value(w.bodies.element_begin[b]);
+  }
+  const auto& c = w.constraints;
+  f.column(c.node);
+  f.column(c.component);
+  f.column(c.value);
+  f.column(c.ramp_time);
+  f.column(c.stage);
+  f.column(c.offset);
+  const auto& t = w.tractions;
+  f.column(t.node_a);
+  f.column(t.node_b);
+  f.column(t.tx);
+  f.column(t.ty);
+  f.column(t.pressure);
+  f.column(t.ramp_time);
+  f.column(t.stage);
+  f.column(w.contact_laws.penalty);
+  f.column(w.contact_laws.mu);
+  f.column(w.contact_laws.tangential_penalty);
+  f.value(w.contact.buffer);
+  f.value(w.gravity.gx);
+  f.value(w.gravity.gy);
+  f.value(w.gravity.ramp_time);
+  f.value(w.clock.dt);
+  return f.hex();
+}
+
+std::string default_checkpoint_path(const std::string& results_path) {
+  return with_stem_suffix(results_path, ".checkpoint");
+}
+
+std::string previous_checkpoint_path(const std::string& path) {
+  return with_stem_suffix(path, ".prev");
+}
+
+void write_checkpoint(const std::string& path, const CheckpointHeader& header, const World& world,
+                      const RunCursor& cursor) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string tmp = path + ".tmp";
+  {
+    Writer w;
+    w.path = tmp;
+    w.file = Handle(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!w.file.valid()) w.io_fail("creating the file");
+    w.attribute("format", std::string(kFormat));
+    w.attribute("build", header.build);
+    w.attribute("scene_path", header.scene_path);
+    w.attribute("scene_hash", header.scene_hash);
+    w.attribute("world_hash", header.world_hash);
+    w.attribute("results_path", header.results_path);
+    w.attribute<std::int64_t>("step", header.step);
+    w.attribute<double>("time", header.time);
+    w.attribute<double>("dt", header.dt);
+    w.attribute<std::int64_t>("threads", header.threads);
+    {
+      Handle g = w.make_group("/header");
+      w.group = g.get();
+      w.strings("scene_text", {header.scene_text});
+      w.strings("overrides", header.overrides);
+    }
+    {
+      Handle g = w.make_group("/state");
+      w.group = g.get();
+      visit_world_state(world, w);
+    }
+    {
+      Handle g = w.make_group("/run");
+      w.group = g.get();
+      visit_cursor(cursor, w);
+    }
+    if (H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL) < 0) w.io_fail("flushing");
+    w.file.reset();
+  }
+  fsync_path(tmp, false);
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    // Keep the current checkpoint as the previous one. A hard link keeps `path` in place until
+    // the rename below replaces it, so there is always a complete checkpoint under `path`.
+    const std::string prev = previous_checkpoint_path(path);
+    fs::remove(prev, ec);
+    if (::link(path.c_str(), prev.c_str()) != 0) fs::rename(path, prev, ec);
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("checkpoint: cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  const fs::path dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  fsync_path(dir.string(), true);
+}
+
+namespace {
+
+Reader open_checkpoint(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Reader r;
+  r.path = path;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) r.bad("does not exist");
+  if (H5Fis_hdf5(path.c_str()) <= 0) r.bad("is not an HDF5 file");
+  r.file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!r.file.valid()) r.bad("cannot be opened (" + h5::error_detail() + ")");
+  if (H5Aexists(r.file.get(), "format") <= 0 || r.attribute("format") != kFormat)
+    r.bad("is not a gouge checkpoint (format '" + std::string(kFormat) + "')");
+  return r;
+}
+
+}  // namespace
+
+CheckpointHeader read_checkpoint_header(const std::string& path) {
+  Reader r = open_checkpoint(path);
+  CheckpointHeader h;
+  h.build = r.attribute("build");
+  h.scene_path = r.attribute("scene_path");
+  h.scene_hash = r.attribute("scene_hash");
+  h.world_hash = r.attribute("world_hash");
+  h.results_path = r.attribute("results_path");
+  h.step = r.number<std::int64_t>("step");
+  h.time = r.number<double>("time");
+  h.dt = r.number<double>("dt");
+  h.threads = static_cast<int>(r.number<std::int64_t>("threads"));
+  Handle g = r.open_group("/header");
+  r.group = g.get();
+  const auto text = r.strings("scene_text", 1);
+  if (text.size() != 1) r.bad("has no scene text");
+  h.scene_text = text[0];
+  h.overrides = r.strings("overrides", 100000);
+  return h;
+}
+
+void check_checkpoint_fits(const std::string& path, const CheckpointHeader& h,
+                           const CheckpointHeader& expected) {
+  File r;
+  r.path = path;
+  if (h.build != expected.build)
+    r.bad("was written by gouge " + h.build + ", this is gouge " + expected.build +
+          ": a bitwise continuation needs the build that wrote it (or start the run again)");
+  if (h.scene_hash != expected.scene_hash) {
+    auto list = [](const std::vector<std::string>& o) {
+      std::string s;
+      for (const auto& x : o) s += " --set " + x;
+      return s.empty() ? std::string(" (no --set)") : s;
+    };
+    r.bad("was written for scene '" + h.scene_path + "'" + list(h.overrides) + " (hash " +
+          h.scene_hash + "); the scene given, '" + expected.scene_path + "'" +
+          list(expected.overrides) + ", hashes to " + expected.scene_hash +
+          ": resume only with the same scene text and overrides");
+  }
+  if (!expected.world_hash.empty() && (h.dt != expected.dt || h.world_hash != expected.world_hash))
+    r.bad("the scene now builds a different world (fingerprint " + expected.world_hash +
+          ", checkpoint " + h.world_hash + "): has a mesh file it reads changed?");
+}
+
+void read_checkpoint(const std::string& path, const CheckpointHeader& expected, World& world,
+                     RunCursor& cursor) {
+  const CheckpointHeader h = read_checkpoint_header(path);
+  check_checkpoint_fits(path, h, expected);
+  Reader r = open_checkpoint(path);
+  {
+    Handle g = r.open_group("/state");
+    r.group = g.get();
+    visit_world_state(world, r);
+  }
+  {
+    Handle g = r.open_group("/run");
+    r.group = g.get();
+    visit_cursor(cursor, r);
+  }
+  if (world.clock.step != h.step) r.bad("its step counter disagrees with its header");
+  // The contact pairs must index the world (a corrupt file must not send a kernel off bounds).
+  auto& p = world.pairs;
+  const std::size_t np = p.a.size();
+  if (p.b.size() != np || p.slip.size() != np || p.law.size() != np || p.interface.size() != np ||
+      p.b_side.size() != np || p.node_slots.slot.size() != 6 * np)
+    r.bad("its contact pair columns have different lengths");
+  const auto ne = static_cast<std::int64_t>(world.elements.size());
+  const auto nl = static_cast<std::int64_t>(world.contact_laws.penalty.size());
+  const auto ni = static_cast<std::int64_t>(world.interfaces.size());
+  for (std::size_t k = 0; k < np; ++k)
+    if (p.a[k] < 0 || p.a[k] >= ne || p.b[k] < 0 || p.b[k] >= ne || p.law[k] < 0 ||
+        p.law[k] >= nl || p.interface[k] < -1 || p.interface[k] >= ni)
+      r.bad("contact pair " + std::to_string(k) + " does not fit the world");
+  const auto& off = p.node_slots.offset;
+  if (!off.empty()) {
+    if (off.front() != 0 || static_cast<std::size_t>(off.back()) != 6 * np)
+      r.bad("its pair slot lists are inconsistent");
+    for (std::size_t i = 1; i < off.size(); ++i)
+      if (off[i] < off[i - 1]) r.bad("its pair slot lists are inconsistent");
+  } else if (np > 0) {
+    r.bad("has contact pairs but the scene has no contact");
+  }
+  for (auto s : p.node_slots.slot)
+    if (s < 0 || static_cast<std::size_t>(s) >= 6 * np) r.bad("its pair slot lists are inconsistent");
+  p.slot_fx.assign(6 * np, 0.0);
+  p.slot_fy.assign(6 * np, 0.0);
+  if (cursor.rows < 0 || cursor.snapshots < 0 || cursor.stage < 0)
+    r.bad("its run cursor is corrupt");
+}
+
+}  // namespace gouge

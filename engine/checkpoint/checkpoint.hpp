@@ -1,0 +1,81 @@
+// Checkpoints: everything a run needs to continue bit for bit (the world's evolving state and
+// the step loop's cursor), in an HDF5 file of its own, replaced atomically at each write
+// (temporary file, fsync, rename) with the one before kept as the previous checkpoint.
+// Not thread-safe: the run loop writes and reads them between steps.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "components/world.hpp"
+#include "engine/scene/scene_spec.hpp"
+
+namespace gouge {
+
+// The step loop's own state at a checkpoint, besides the world.
+struct RunCursor {
+  std::int64_t stage = 0;              // index of the running stage (0 without stages)
+  Step stage_first_step = 0;           // its first step: the origin of its output rates
+  double stage_ke_max = 0;             // J/m, largest sampled kinetic energy in the stage
+  std::vector<double> stage_begin;     // s, start time of each stage begun so far
+  std::int64_t rows = 0;               // time-series rows written
+  std::int64_t snapshots = 0;          // mesh snapshots written
+  double worst_residual = 0;           // J/m, largest |energy balance residual| sampled
+  double energy_scale = 0;             // J/m, running largest energy term (balance_error)
+  double wall_seconds = 0;             // wall time of the run so far, over all its sessions
+  std::vector<double> system_seconds;  // per system (Simulation::system_names order), so far
+};
+
+// What a checkpoint belongs to; checked before anything is restored.
+struct CheckpointHeader {
+  std::string build;                   // build_id() of the writer
+  std::string scene_path;              // absolute path of the scene file
+  std::string scene_text;              // the scene text the run started from
+  std::vector<std::string> overrides;  // its --set overrides
+  std::string scene_hash;              // scene_hash() of text and overrides
+  std::string world_hash;              // world_fingerprint() of the built world
+  std::string results_path;            // absolute path of the results file ("" without one)
+  Step step = 0;                       // the state is that after `step` steps
+  double time = 0;                     // s
+  double dt = 0;                       // s
+  int threads = 0;                     // of the writer (results do not depend on it)
+};
+
+// Identifies the executable: the version and a hash of the running binary, so a checkpoint is
+// continued only by the build that wrote it (a bitwise continuation needs the same code).
+std::string build_id();
+
+// FNV-1a 64 of the scene text and its overrides, as 16 hex digits.
+std::string scene_hash(const SceneSpec& spec);
+
+// FNV-1a 64 of the built world's fixed data (reference mesh, masses, materials, constraints,
+// loads, contact laws, dt), as 16 hex digits: catches a mesh file that changed under a scene.
+std::string world_fingerprint(const World& world);
+
+// "out/run.h5" -> "out/run.checkpoint.h5".
+std::string default_checkpoint_path(const std::string& results_path);
+// "out/run.checkpoint.h5" -> "out/run.checkpoint.prev.h5": where a write moves the old one.
+std::string previous_checkpoint_path(const std::string& path);
+
+// Writes `path` + ".tmp", fsyncs it, keeps the existing `path` as previous_checkpoint_path()
+// and renames the new file over `path`. Throws std::runtime_error if the file cannot be written.
+void write_checkpoint(const std::string& path, const CheckpointHeader& header, const World& world,
+                      const RunCursor& cursor);
+
+// The header of a checkpoint. Throws InputError if `path` is not a readable gouge checkpoint.
+CheckpointHeader read_checkpoint_header(const std::string& path);
+
+// Throws InputError, naming what differs, unless the checkpoint `found` (read from `path`) was
+// written by this build (expected.build) for this scene and overrides (expected.scene_hash);
+// the world fingerprint and dt are compared too when expected.world_hash is set. Cheap: the
+// CLI calls it before building the scene.
+void check_checkpoint_fits(const std::string& path, const CheckpointHeader& found,
+                           const CheckpointHeader& expected);
+
+// Checks the checkpoint against `expected` (build, scene hash, world fingerprint, dt) and
+// restores the world's evolving state and the cursor. Throws InputError, naming what differs,
+// if the checkpoint belongs to another build or scene or does not fit the world.
+void read_checkpoint(const std::string& path, const CheckpointHeader& expected, World& world,
+                     RunCursor& cursor);
+
+}  // namespace gouge
