@@ -1,8 +1,12 @@
 // Stages: staged constraints hold until their stage begins, then follow their prescription;
-// a settling stage ends early once the kinetic energy has died down.
+// a settling stage ends early once the kinetic energy has died down; each stage has its own
+// output rates.
 #include <doctest/doctest.h>
 
+#include <hdf5.h>
+
 #include <cmath>
+#include <vector>
 
 #include "engine/errors.hpp"
 #include "tests/support.hpp"
@@ -98,5 +102,48 @@ TEST_SUITE("engine") {
   TEST_CASE("a load criterion naming an unknown interface is an error") {
     CHECK_THROWS_WITH_AS(test::load_sim("verification/staged_block.toml", {"stage.load.interface=\"top\""}),
                          doctest::Contains("unknown interface 'top'"), InputError);
+  }
+}
+
+TEST_SUITE("engine") {
+  TEST_CASE("per-stage output rates: each stage samples and snapshots at its own rate from its first step") {
+    test::TempDir tmp("stage_rates");
+    const std::string out = (tmp.path / "rates.h5").string();
+    auto sim = test::load_sim("verification/staged_block.toml",
+                              {"output.series_every=1000", "stage.push.series_every=37",
+                               "stage.load.snapshot_every=5000", "stage.push.snapshot_every=0"});
+    RunOptions opt;
+    opt.progress = false;
+    opt.output_path = out;
+    const RunSummary s = sim->run(opt);
+    REQUIRE(s.stage_begin.size() == 2);
+    const auto push = static_cast<Step>(std::llround(s.stage_begin[1] / sim->world().clock.dt));
+    const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    const hid_t d = H5Dopen2(f, "/step", H5P_DEFAULT);
+    const hid_t sp = H5Dget_space(d);
+    std::vector<std::int64_t> steps(static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp)));
+    H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, steps.data());
+    H5Sclose(sp);
+    H5Dclose(d);
+    std::size_t in_load = 0, in_push = 0;
+    for (const auto step : steps) {
+      if (step < push) {
+        CHECK(step % 1000 == 0);  // "load" has no rate of its own: [output]'s
+        ++in_load;
+      } else {
+        CHECK((step - push) % 37 == 0);  // "push": 37, counted from its first step
+        ++in_push;
+      }
+    }
+    CHECK(in_load == static_cast<std::size_t>((push + 999) / 1000));
+    CHECK(in_push == static_cast<std::size_t>((s.steps - push + 36) / 37));
+    // Snapshots: the first, every 5000 steps of "load", none during "push", and the last.
+    H5G_info_t info{};
+    const hid_t g = H5Gopen2(f, "/snapshots", H5P_DEFAULT);
+    H5Gget_info(g, &info);
+    H5Gclose(g);
+    H5Fclose(f);
+    CHECK(info.nlinks == static_cast<hsize_t>(1 + push / 5000 + 1));
   }
 }

@@ -429,3 +429,37 @@ point = ["0 mm", "24 mm"]
               "origin, size, element_size, symmetric)"));
   }
 }
+
+TEST_SUITE("scene") {
+  TEST_CASE("[checkpoint] keys and per-stage output rates, with their defaults and errors") {
+    const std::string stages =
+        "[[stage]]\nname = \"a\"\nduration = \"1 ms\"\nseries_every = 5\nsnapshot_every = 0\n"
+        "[[stage]]\nname = \"b\"\nduration = \"1 ms\"\n";
+    const SceneSpec s = parse_scene_text(
+        kMinimal + "[checkpoint]\nfile = \"c.h5\"\nevery_steps = 1000\nevery_wall = \"10 min\"\n" + stages,
+        "scene.toml", {"checkpoint.every_steps=2000"});
+    CHECK(s.checkpoint.file == "c.h5");
+    CHECK(s.checkpoint.every_steps == 2000);
+    CHECK(s.checkpoint.every_wall == 600.0);
+    CHECK(s.overrides == std::vector<std::string>{"checkpoint.every_steps=2000"});
+    REQUIRE(s.stages.size() == 2);
+    CHECK(s.stages[0].series_every == 5);
+    CHECK(s.stages[0].snapshot_every == 0);
+    CHECK_FALSE(s.stages[1].series_every);
+    CHECK_FALSE(s.stages[1].snapshot_every);
+    const SceneSpec d = parse_scene_text(kMinimal, "scene.toml");
+    CHECK(d.checkpoint.file.empty());
+    CHECK(d.checkpoint.every_steps == 0);
+    CHECK(d.checkpoint.every_wall == 0.0);
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nevery = 5\n"),
+              "scene.toml:17: unknown key 'every' in [checkpoint]; valid keys: file, every_steps, every_wall"));
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nevery_steps = -1\n"),
+              "key 'checkpoint.every_steps': -1 is out of range: must be >= 0"));
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nevery_wall = \"5 m\"\n"), "key 'checkpoint.every_wall'"));
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nfile = 3\n"), "key 'checkpoint.file': expected a string"));
+    CHECK(has(error_of(kMinimal + replaced(stages, "series_every = 5", "series_every = 0")),
+              "key 'stage.a.series_every': 0 is out of range: must be >= 1"));
+    CHECK(has(error_of(kMinimal + replaced(stages, "snapshot_every = 0", "snapshot_every = -2")),
+              "key 'stage.a.snapshot_every': -2 is out of range"));
+  }
+}
