@@ -12,6 +12,7 @@
 #include <cctype>
 #include <charconv>
 #include <climits>
+#include <cstdio>
 #include <clocale>
 #include <cmath>
 #include <cstdlib>
@@ -181,7 +182,17 @@ std::string_view trim(std::string_view s) {
 }
 
 std::string shown(std::string_view tok) {
-  std::string s(tok.substr(0, 24));
+  std::string s;
+  for (const char c : tok.substr(0, 24)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) {
+      s += c;
+    } else {  // control and non-ASCII bytes as \xNN, so the message stays one readable line
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      s += buf;
+    }
+  }
   if (tok.size() > 24) s += "...";
   return s;
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <unordered_set>
 
 #include "components/adjacency.hpp"
@@ -29,7 +30,7 @@ std::string set_names(const MeshData& m) {
   return s.empty() ? "(none)" : s;
 }
 
-MeshData mesh_body(const SceneSpec& spec, const BodySpec& b) {
+MeshData mesh_shape(const SceneSpec& spec, const BodySpec& b) {
   switch (b.shape) {
     case ShapeKind::Rectangle: {
       if (!b.symmetric)
@@ -52,6 +53,17 @@ MeshData mesh_body(const SceneSpec& spec, const BodySpec& b) {
     }
   }
   throw InputError(where(spec, b.line) + ": body '" + b.name + "': unknown shape");
+}
+
+// The body's mesh; a meshing or mesh-file error names the scene file, line and body too.
+MeshData mesh_body(const SceneSpec& spec, const BodySpec& b) {
+  try {
+    return mesh_shape(spec, b);
+  } catch (const InputError& e) {
+    const std::string origin = where(spec, b.line) + ": body '" + b.name + "'";
+    if (std::string_view(e.what()).rfind(origin, 0) == 0) throw;
+    throw InputError(origin + ": " + e.what());
+  }
 }
 
 void fill_element(World& w, std::size_t e, std::size_t body_node0, const std::array<std::int32_t, 3>& t,

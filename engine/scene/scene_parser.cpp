@@ -96,13 +96,13 @@ std::string trim(std::string_view s) {
 
 // A value as written, for range messages: "-5 kg/m^3" (quoted), 0.5, [ 1, 2 ].
 std::string value_text(const toml::node& n) {
-  if (const auto* s = n.as_string()) return "\"" + s->get() + "\"";
+  if (const auto* s = n.as_string()) return "\"" + clipped(s->get()) + "\"";
   if (const auto* i = n.as_integer()) return std::to_string(i->get());
   if (const auto* f = n.as_floating_point()) return format_number(f->get());
   if (const auto* a = n.as_array()) {
     std::ostringstream os;
     os << *a;
-    return os.str();
+    return clipped(os.str());
   }
   return describe_node(n);
 }
@@ -154,7 +154,7 @@ class Entry {
   void check_keys(std::string_view section, const Keys& valid) const {
     for (auto&& [k, v] : table_)
       if (std::find(valid.begin(), valid.end(), k.str()) == valid.end())
-        throw InputError(ctx_.at(v) + ": unknown key '" + std::string(k.str()) + "' in " +
+        throw InputError(ctx_.at(v) + ": unknown key '" + clipped(k.str()) + "' in " +
                          std::string(section) + "; valid keys: " + join(valid));
   }
 
@@ -775,10 +775,10 @@ void check_sections(const Context& ctx, const toml::table& root) {
         throw InputError(ctx.at(v) + ": '" + name + "' must be a table: write [" + name + "] once");
     } else if (!is_array_section(name)) {
       if (v.is_table() || v.is_array_of_tables())
-        throw InputError(ctx.at(v) + ": unknown section [" + name +
+        throw InputError(ctx.at(v) + ": unknown section [" + clipped(name) +
                          "]; valid sections: " + valid_sections());
       throw InputError(
-          ctx.at(v) + ": unknown key '" + name +
+          ctx.at(v) + ": unknown key '" + clipped(name) +
           "' at the top level (keys belong in a section); valid sections: " + valid_sections());
     }
   }
@@ -870,6 +870,13 @@ SceneSpec parse_scene_file(const std::string& path, const std::vector<std::strin
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError("scene file '" + path + "' does not exist");
   if (fs::is_directory(path, ec)) throw InputError("scene file '" + path + "' is a directory");
+  // A scene is a few kB (meshes live in .msh files): refuse to read an enormous file whole.
+  constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxSceneBytes)
+    throw InputError("scene file '" + path + "' is " + std::to_string(bytes) +
+                     " bytes; scene files are limited to " + std::to_string(kMaxSceneBytes) +
+                     " bytes (16 MiB)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("scene file '" + path + "' cannot be read");
   std::ostringstream text;

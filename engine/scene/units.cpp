@@ -65,7 +65,7 @@ std::string unit_names() {
 
 [[noreturn]] void fail(std::string_view text, const std::string& what,
                        const std::string& detail = "") {
-  throw InputError(what + " in \"" + std::string(text) + "\"" + detail);
+  throw InputError(clipped(what) + " in \"" + clipped(text) + "\"" + detail);
 }
 
 bool is_space(char c) { return c == ' ' || c == '\t'; }
@@ -188,7 +188,7 @@ double value_as(const toml::node& node, Dimension expected, std::string_view whe
       throw InputError(at + ": " + e.what() + "; " + describe(expected) + " is expected");
     }
     if (q.dim != expected) {
-      std::string msg = at + ": \"" + s->get() + "\" has dimension " + to_string(q.dim) + " but " +
+      std::string msg = at + ": \"" + clipped(s->get()) + "\" has dimension " + to_string(q.dim) + " but " +
                         describe(expected) + " is expected";
       if (q.dim == kDimensionless)
         msg += " (a plain number is SI: write it without quotes, or give units)";
@@ -241,7 +241,12 @@ std::string describe_node(const toml::node& node) {
       os << "nothing";
       break;
   }
-  return os.str();
+  return clipped(os.str());
+}
+
+std::string clipped(std::string_view text, std::size_t max) {
+  if (text.size() <= max) return std::string(text);
+  return std::string(text.substr(0, max)) + "... (" + std::to_string(text.size()) + " characters)";
 }
 
 }  // namespace gouge

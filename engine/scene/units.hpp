@@ -53,5 +53,8 @@ double value_as(const toml::node& node, Dimension expected, std::string_view whe
 // value as its type and text (`string "2.5 m"`, `boolean true`, `array [ 1, 2 ]`, `a table`).
 std::string format_number(double v);
 std::string describe_node(const toml::node& node);
+// `text` for a message: as it is up to `max` characters, else its start and how long it is, so
+// an enormous value in a hostile scene does not make an enormous message.
+std::string clipped(std::string_view text, std::size_t max = 120);
 
 }  // namespace gouge
