@@ -416,8 +416,10 @@ RunSummary Simulation::run(const RunOptions& opt) {
     sum.checkpoint = checkpoint_path;
     ++sum.checkpoints;
     last_checkpoint = std::chrono::steady_clock::now();
-    spdlog::debug("checkpoint at step {} written to {} in {:.3f} s", w.clock.step, checkpoint_path,
-                  elapsed(c0));
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(checkpoint_path, ec);
+    spdlog::info("checkpoint at step {}: {} ({:.1f} MB in {:.2f} s)", w.clock.step, checkpoint_path,
+                 ec ? 0.0 : static_cast<double>(bytes) / 1e6, elapsed(c0));
   };
   const Step checkpoint_every = spec_.checkpoint.every_steps;
   const double checkpoint_wall = spec_.checkpoint.every_wall;

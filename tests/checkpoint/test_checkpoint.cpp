@@ -186,7 +186,9 @@ TEST_SUITE("checkpoint") {
     const CheckpointHeader h = read_checkpoint_header((tmp.path / "split.checkpoint.h5").string());
     CHECK(h.step > 0);
     CHECK(test::time_rows(split.string()) > 0);
-    REQUIRE(test::run_gouge("resume '" + (tmp.path / "split.checkpoint.h5").string() + "' -q",
+    // On another thread count than the interrupted run (all cores): results do not depend on it.
+    REQUIRE(test::run_gouge("resume '" + (tmp.path / "split.checkpoint.h5").string() +
+                                "' -q --threads 1",
                             tmp.path / "resume.log") == 0);
     check_identical(whole, split);
   }
@@ -224,7 +226,7 @@ TEST_SUITE("checkpoint") {
     REQUIRE(test::run_gouge("resume '" + ckpt.string() + "' -q", tmp.path / "resume.log") == 0);
     check_identical(whole, split);
     // Resuming from the previous checkpoint instead gives the same file again.
-    REQUIRE(test::run_gouge("resume '" + prev.string() + "' -q", tmp.path / "resume2.log") == 0);
+    REQUIRE(test::run_gouge("resume '" + prev.string() + "' -q --threads 4", tmp.path / "resume2.log") == 0);
     check_identical(whole, split);
   }
 

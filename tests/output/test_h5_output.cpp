@@ -416,3 +416,58 @@ TEST_SUITE("output") {
     CHECK(std::system(command.c_str()) == 0);
   }
 }
+
+TEST_SUITE("output") {
+  TEST_CASE("H5Output append mode: reopen, truncate rows and snapshots, continue without gaps") {
+    TempDir dir;
+    const std::string path = (dir.path() / "run.h5").string();
+    write_example(path);  // 5 rows, 2 snapshots
+    {
+      gouge::H5Output out(path, gouge::H5Output::Append{});
+      CHECK(out.rows() == 5);
+      CHECK(out.snapshots() == 2);
+      CHECK(out.add_series("energy/kinetic", 0, "J") == 0);
+      CHECK(out.add_series("/walls/top/force", 3, "N") == 1);
+      out.truncate(3, 1);
+      CHECK(out.rows() == 3);
+      CHECK(out.snapshots() == 1);
+      const std::array<double, 4> values{-1, -2, -3, -4};
+      out.append_sample(9.5, 950, values);
+      out.write_snapshot(9.5, 950, kX0, kY0, kX0, kY0, std::vector<double>(6, 0.0));
+      CHECK(out.meta_string("status") == "finished");
+      out.remove_meta("status");
+      CHECK(out.meta_string("status").empty());
+    }
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    CHECK(read_doubles(file, "/time").values == std::vector<double>{0, 0.5, 1.0, 9.5});
+    CHECK(read_doubles(file, "/energy/kinetic").values == std::vector<double>{0, 10, 20, -1});
+    const Array force = read_doubles(file, "/walls/top/force");
+    CHECK(force.dims == std::vector<hsize_t>{4, 3});
+    CHECK(force.values.back() == -4);
+    CHECK(H5Lexists(file, "/snapshots/000001", H5P_DEFAULT) > 0);
+    CHECK(read_int64_attribute(file, "/snapshots/000001", "step") == 950);
+    CHECK(H5Lexists(file, "/snapshots/000002", H5P_DEFAULT) == 0);
+    H5Fclose(file);
+    // The XDMF index lists the snapshots that remain.
+    std::ifstream xdmf(dir.path() / "run.xdmf");
+    std::stringstream text;
+    text << xdmf.rdbuf();
+    CHECK(text.str().find("/snapshots/000001/position") != std::string::npos);
+    CHECK(text.str().find("/snapshots/000002/") == std::string::npos);
+  }
+
+  TEST_CASE("H5Output append mode refuses files that do not fit") {
+    TempDir dir;
+    const std::string path = (dir.path() / "run.h5").string();
+    CHECK_THROWS_AS(gouge::H5Output(path, gouge::H5Output::Append{}), gouge::InputError);
+    write_example(path);
+    gouge::H5Output out(path, gouge::H5Output::Append{});
+    CHECK_THROWS_WITH_AS(out.add_series("/energy/strain", 0, "J"),
+                         doctest::Contains("has no dataset /energy/strain"), gouge::InputError);
+    CHECK_THROWS_WITH_AS(out.add_series("/walls/top/force", 2, "N"),
+                         doctest::Contains("has width 3, this scene writes 2"), gouge::InputError);
+    CHECK_THROWS_WITH_AS(out.truncate(6, 0), doctest::Contains("the checkpoint counts 6"),
+                         gouge::InputError);
+  }
+}
