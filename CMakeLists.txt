@@ -81,3 +81,20 @@ set(GOUGE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy, scipy, h5py
 add_test(NAME python_tools COMMAND ${GOUGE_PYTHON} -m unittest discover -s tools/tests -t .
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(python_tools PROPERTIES LABELS python)
+
+# libFuzzer target for the scene reader (clang only; tools/fuzz/README.md). Built from the
+# reader's own sources, so the fuzz build does not need the rest of the engine.
+option(GOUGE_FUZZ "Build the libFuzzer target gouge_fuzz_scene (needs clang)" OFF)
+if(GOUGE_FUZZ)
+  add_executable(gouge_fuzz_scene tools/fuzz/fuzz_scene.cpp engine/scene/scene_parser.cpp
+                 engine/scene/units.cpp)
+  target_include_directories(gouge_fuzz_scene PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(gouge_fuzz_scene PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
+  target_link_options(gouge_fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(gouge_fuzz_scene PRIVATE tomlplusplus::tomlplusplus)
+  add_test(NAME fuzz_scene
+           COMMAND gouge_fuzz_scene -max_total_time=30 -rss_limit_mb=2048 -max_len=65536
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_scenes
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/verification)
+  set_tests_properties(fuzz_scene PROPERTIES LABELS fuzz)
+endif()
