@@ -72,6 +72,11 @@ target_compile_definitions(gouge_tests PRIVATE
 add_dependencies(gouge_tests gouge)
 include(${doctest_DIR}/doctest.cmake)
 doctest_discover_tests(gouge_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ADD_LABELS 1)
+# doctest's CTest discovery splits a test name at ';' (the pieces match no test, run nothing and
+# pass) and drops the labels of a name with ','; this test fails on any such name.
+add_test(NAME test_names_are_ctest_safe
+         COMMAND sh -c "! '$<TARGET_FILE:gouge_tests>' --list-test-cases | grep -v '^\\[doctest\\]' | grep '[;,]'")
+set_tests_properties(test_names_are_ctest_safe PROPERTIES LABELS engine)
 
 add_executable(gouge_bench tools/bench/bench_main.cpp)
 target_link_libraries(gouge_bench PRIVATE gouge_engine)

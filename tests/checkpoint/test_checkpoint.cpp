@@ -127,7 +127,7 @@ TEST_SUITE("checkpoint") {
           test::meta_double(split.string(), "worst_balance_error"));
   }
 
-  TEST_CASE("staged scene: stopped in each stage and resumed twice, per-stage rates, bitwise identical") {
+  TEST_CASE("staged scene with per-stage rates stopped in each stage and resumed twice is bitwise identical") {
     test::TempDir tmp("ckpt_staged");
     const SceneSpec spec = parse_scene_file(
         kStaged, {"stage.load.series_every=200", "stage.push.series_every=37",
@@ -163,7 +163,7 @@ TEST_SUITE("checkpoint") {
     CHECK(read_checkpoint_header((tmp.path / "split.checkpoint.prev.h5").string()).step == push / 2);
   }
 
-  TEST_CASE("SIGTERM mid-stage: exit 0 with a checkpoint and how to resume; the resumed run is bitwise identical") {
+  TEST_CASE("SIGTERM mid-stage exits 0 with a checkpoint and how to resume and the resumed run is bitwise identical") {
     test::TempDir tmp("ckpt_sigterm");
     const fs::path whole = tmp.path / "whole.h5", split = tmp.path / "split.h5";
     const std::string scene = "'" + kStaged + "' -q " + kStagedSets;
@@ -193,7 +193,7 @@ TEST_SUITE("checkpoint") {
     check_identical(whole, split);
   }
 
-  TEST_CASE("SIGKILL: the results file opens, and resuming from the last checkpoint is bitwise identical") {
+  TEST_CASE("SIGKILL leaves a results file that opens and resuming from the last checkpoint is bitwise identical") {
     test::TempDir tmp("ckpt_sigkill");
     const fs::path whole = tmp.path / "whole.h5", split = tmp.path / "split.h5";
     const std::string sets = " " + kStagedSets + " --set checkpoint.every_steps=1500";
@@ -230,7 +230,7 @@ TEST_SUITE("checkpoint") {
     check_identical(whole, split);
   }
 
-  TEST_CASE("a checkpoint of another scene, other overrides, an edited scene or a damaged file is refused (exit 2)") {
+  TEST_CASE("a checkpoint of another scene or other overrides or an edited scene or a damaged file is refused (exit 2)") {
     test::TempDir tmp("ckpt_refuse");
     const fs::path scene = tmp.path / "block.toml";
     fs::copy_file(kStaged, scene);

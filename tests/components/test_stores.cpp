@@ -18,7 +18,7 @@ TEST_SUITE("components") {
     CHECK(NodeId(2) < NodeId(5));
   }
 
-  TEST_CASE("stores resize every column together; optional columns stay unallocated") {
+  TEST_CASE("stores resize every column together and optional columns stay unallocated") {
     NodeStore n;
     n.resize(7);
     CHECK(n.position.size() == 7);

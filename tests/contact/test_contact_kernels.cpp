@@ -116,7 +116,7 @@ double hand_integral(double h) {
 }  // namespace
 
 TEST_SUITE("contact_kernels") {
-  TEST_CASE("phi is 1 at the centroid and 0 on the edges; barycentric sums to 1 (1e-14)") {
+  TEST_CASE("phi is 1 at the centroid and 0 on the edges and barycentric sums to 1 (1e-14)") {
     Rng r{1};
     for (int n = 0; n < 200; ++n) {
       const Tri t = random_tri(r, r.uniform(-5, 5), r.uniform(-5, 5));
@@ -142,7 +142,7 @@ TEST_SUITE("contact_kernels") {
     CHECK(phi(Tri{{{0, 0}, {1, 1}, {2, 2}}}, {1, 1}) == 0.0);  // degenerate: no potential
   }
 
-  TEST_CASE("clip_segment: crossing, inside, outside, touching (abs 1e-15)") {
+  TEST_CASE("clip_segment: crossing or inside or outside or touching (abs 1e-15)") {
     const Tri t{{{0, 0}, {1, 0}, {0, 1}}};
     double s0 = -1, s1 = -1;
     // y = 0.25 from x = -1 to 2: inside for 0 <= x <= 0.75, s = (x + 1)/3.
@@ -212,7 +212,7 @@ TEST_SUITE("contact_kernels") {
     }
   }
 
-  TEST_CASE("linear and angular momentum: 1000 random pairs with friction (rel 1e-12, 1e-10)") {
+  TEST_CASE("linear and angular momentum: 1000 random pairs with friction (rel 1e-12 and 1e-10)") {
     Rng r{42};
     double worst_f = 0, worst_m = 0;
     int capped_or_stuck = 0;
@@ -252,7 +252,7 @@ TEST_SUITE("contact_kernels") {
     CHECK(capped_or_stuck > 100);  // the sample exercises the Coulomb cap
   }
 
-  TEST_CASE("pair_energy: identical triangles 2 p A / 3 (rel 1e-12), grid quadrature (rel 1e-3)") {
+  TEST_CASE("pair_energy: identical triangles 2 p A / 3 (rel 1e-12) and grid quadrature (rel 1e-3)") {
     Rng r{3};
     for (int n = 0; n < 100; ++n) {
       const Tri t = random_tri(r, r.uniform(-3, 3), r.uniform(-3, 3));
@@ -396,7 +396,7 @@ TEST_SUITE("contact_kernels") {
     }
   }
 
-  TEST_CASE("friction: linear below the cap, capped at mu fn, dissipation, reset (rel 1e-12)") {
+  TEST_CASE("friction: linear below the cap and capped at mu fn with dissipation and reset (rel 1e-12)") {
     const double h = 0.2, c = 0.5 * (1.0 - h);
     PairInput in = hand_pair(h);
     const double fn = kP * hand_integral(h);  // 0.36 p

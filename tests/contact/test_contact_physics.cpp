@@ -34,7 +34,7 @@ double mean_vx(const World& w, const std::string& body) {
 }  // namespace
 
 TEST_SUITE("contact") {
-  TEST_CASE("oblique collision: linear momentum to 1e-12, angular momentum to 1e-9") {
+  TEST_CASE("oblique collision: linear momentum to 1e-12 and angular momentum to 1e-9") {
     auto sim = test::load_sim("verification/discs_head_on.toml",
                               {"body.right.center=[\"5.5 mm\", \"3 mm\"]",
                                "body.right.velocity=[\"-0.5 m/s\", \"-0.2 m/s\"]",

@@ -117,7 +117,7 @@ TEST_SUITE("contact_search") {
     }
   }
 
-  TEST_CASE("pairs within one body are excluded; output sorted and unique") {
+  TEST_CASE("pairs within one body are excluded and the output is sorted and unique") {
     Scene s;
     // Body 0: a fan of overlapping triangles; body 1: one triangle over all of them.
     for (int k = 0; k < 10; ++k) s.add_tri(0.0, 0.0, 1.0 + 0.1 * k, 0.0, 0.0, 1.0 + 0.1 * k, 0);
@@ -159,7 +159,7 @@ TEST_SUITE("contact_search") {
     CHECK(out[0] == CandidatePair{0, 2});
   }
 
-  TEST_CASE("dense square packing equals brute force; bounding-box tests grow linearly") {
+  TEST_CASE("dense square packing equals brute force and bounding-box tests grow linearly") {
     SearchScratch scratch;
     std::vector<CandidatePair> grid, brute;
     for (const int m : {20, 50, 100}) {

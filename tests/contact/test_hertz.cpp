@@ -28,7 +28,7 @@ double half_width(const World& w, double& load) {
 }  // namespace
 
 TEST_SUITE("contact") {
-  TEST_CASE("Hertz line contact: half-width within 10 % at the finest mesh, error falls") {
+  TEST_CASE("Hertz line contact: half-width within 10 % at the finest mesh and the error falls") {
     const double R = 0.01, E = 10e6, nu = 0.3, rho = 1000, g = 1372;
     const double P = rho * std::numbers::pi * R * R * g;
     const double e_star = E / (2 * (1 - nu * nu));

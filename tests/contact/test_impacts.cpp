@@ -15,7 +15,7 @@ double mean(const World& w, const std::string& body, bool velocity) {
 }  // namespace
 
 TEST_SUITE("contact") {
-  TEST_CASE("disc-on-disc impacts at 1 to 1000 m/s: no missed detection, no tunnelling") {
+  TEST_CASE("disc-on-disc impacts at 1 to 1000 m/s: no missed detection and no tunnelling") {
     for (double v : {1.0, 10.0, 100.0, 1000.0}) {
       // Gap 0.1 mm closed at relative speed 2 v, then about ten wave transits for the contact.
       const double t_end = 0.1e-3 / (2 * v) + 20e-6;

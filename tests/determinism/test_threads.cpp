@@ -51,7 +51,7 @@ void check_same(const Snapshot& one, const Snapshot& other) {
 }  // namespace
 
 TEST_SUITE("determinism") {
-  TEST_CASE("a stack of discs landing with friction is bitwise identical on 1, 2 and 4 threads") {
+  TEST_CASE("a stack of discs landing with friction is bitwise identical on 1 or 2 or 4 threads") {
     const std::vector<std::string> set = {"run.end_time=\"10 ms\""};
     const Snapshot one = run("verification/disc_stack.toml", set, 1, 15000);
     CHECK(one.pairs > 20);
@@ -62,7 +62,7 @@ TEST_SUITE("determinism") {
     }
   }
 
-  TEST_CASE("a long block dragged over a floor: bitwise identical on 1, 2 and 4 threads") {
+  TEST_CASE("a long block dragged over a floor is bitwise identical on 1 or 2 or 4 threads") {
     // Large enough (about 19,000 nodes, several hundred pairs) that nodes and pairs span
     // several fixed blocks, so the 2- and 4-thread runs really split every loop and reduction.
     const std::vector<std::string> set = {
@@ -80,7 +80,7 @@ TEST_SUITE("determinism") {
     }
   }
 
-  TEST_CASE("the reduced fault model (contact, friction, tractions, interfaces): bitwise identical on 1, 2 and 4 threads") {
+  TEST_CASE("the reduced fault model with contact and friction and tractions is bitwise identical on 1 or 2 or 4 threads") {
     // 24,863 nodes, 40,486 triangles, about 800 pairs: every loop spans several blocks.
     const Snapshot one = run("fault/reduced.toml", {}, 1, 300);
     CHECK(one.x.size() > 4 * kBlock);

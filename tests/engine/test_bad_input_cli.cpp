@@ -55,7 +55,7 @@ std::vector<fs::path> corpus(const char* dir, const char* extension) {
 }  // namespace
 
 TEST_SUITE("bad_input") {
-  TEST_CASE("each malformed scene exits 2, names the problem and writes no output") {
+  TEST_CASE("each malformed scene exits 2 with a message naming the problem and writes no output") {
     const auto files = corpus("tests/data/bad_scenes", ".toml");
     REQUIRE(files.size() >= 50);
     gouge::test::TempDir tmp("bad_input");
@@ -82,7 +82,7 @@ TEST_SUITE("bad_input") {
     }
   }
 
-  TEST_CASE("a scene on each malformed mesh exits 2, names the mesh and the scene, writes no output") {
+  TEST_CASE("a scene on each malformed mesh exits 2 naming the mesh and the scene and writes no output") {
     const auto files = corpus("tests/data/bad_meshes", ".msh");
     REQUIRE(files.size() >= 40);
     gouge::test::TempDir tmp("bad_mesh_cli");

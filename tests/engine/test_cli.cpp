@@ -14,7 +14,7 @@ const std::string kBlock = std::string(GOUGE_SOURCE_DIR) + "/scenarios/verificat
 }  // namespace
 
 TEST_SUITE("cli") {
-  TEST_CASE("check --json reports counts, systems with reasons and the dt budget") {
+  TEST_CASE("check --json reports counts and systems with reasons and the dt budget") {
     gouge::test::TempDir tmp("cli_check");
     REQUIRE(gouge::test::run_gouge("check '" + kDemo + "' --json", tmp.path / "c.json") == 0);
     const std::string j = gouge::test::slurp(tmp.path / "c.json");
@@ -33,7 +33,7 @@ TEST_SUITE("cli") {
     CHECK(dot.find("loads") == std::string::npos);
   }
 
-  TEST_CASE("run writes the results file and its XDMF index; --set overrides apply") {
+  TEST_CASE("run writes the results file and its XDMF index and --set overrides apply") {
     gouge::test::TempDir tmp("cli_run");
     const fs::path out = tmp.path / "demo.h5";
     const int rc = gouge::test::run_gouge(

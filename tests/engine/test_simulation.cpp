@@ -77,7 +77,7 @@ TEST_SUITE("engine") {
     CHECK(interior < 1e-10 * scale);
   }
 
-  TEST_CASE("dt budget: the limit is the smallest altitude over c_p; dt above it is refused") {
+  TEST_CASE("dt budget: the limit is the smallest altitude over c_p and dt above it is refused") {
     auto sim = test::make_sim(kBlockScene);
     const auto& b = sim->budget();
     const double cp = std::sqrt((sim->world().materials.items[0].lame_lambda(PlaneMode::Strain) +

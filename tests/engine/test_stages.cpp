@@ -57,7 +57,7 @@ duration = "10 ms"
 }  // namespace
 
 TEST_SUITE("engine") {
-  TEST_CASE("a settling stage ends early; a staged constraint starts with its stage") {
+  TEST_CASE("a settling stage ends early and a staged constraint starts with its stage") {
     auto sim = test::make_sim(kStagedScene);
     World& w = sim->world();
     RunOptions opt;
@@ -77,7 +77,7 @@ TEST_SUITE("engine") {
     CHECK(w.nodes.position.x[i] - w.nodes.reference.x[i] == doctest::Approx(1e-5).epsilon(0.01));
   }
 
-  TEST_CASE("a stage that settles needs the energy; an unknown stage name is an error") {
+  TEST_CASE("a stage that settles needs the energy and an unknown stage name is an error") {
     CHECK_THROWS_AS(test::make_sim(kStagedScene, {"output.energy=false"}), InputError);
     CHECK_THROWS_WITH_AS(test::make_sim(kStagedScene, {"constraint.1.stage=\"shear\""}),
                          doctest::Contains("unknown stage 'shear'"), InputError);

@@ -14,7 +14,7 @@ bool has(const std::vector<std::pair<int, int>>& e, int a, int b) {
 }  // namespace
 
 TEST_SUITE("graph") {
-  TEST_CASE("independent force systems run in parallel, integration waits for both") {
+  TEST_CASE("independent force systems run in parallel and integration waits for both") {
     std::vector<GraphNodeSpec> s = {
         {"loads", {{"node.mass"}, {"node.force_external"}}},
         {"internal_force", {{"node.position"}, {"node.force_internal"}}},
@@ -28,7 +28,7 @@ TEST_SUITE("graph") {
     CHECK_FALSE(has(e, 0, 1));
   }
 
-  TEST_CASE("write-after-read orders a reader before a later writer; implied edges dropped") {
+  TEST_CASE("write-after-read orders a reader before a later writer and implied edges are dropped") {
     std::vector<GraphNodeSpec> s = {
         {"a", {{}, {"x"}}},
         {"b", {{"x"}, {"y"}}},

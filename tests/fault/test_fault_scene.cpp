@@ -13,7 +13,7 @@ const std::string kPaper = std::string(GOUGE_SOURCE_DIR) + "/scenarios/fault/pap
 }  // namespace
 
 TEST_SUITE("fault") {
-  TEST_CASE("gouge check paper.toml --json: 2,817 particles, 143 sensors per plate, 570 x 250 mm plates") {
+  TEST_CASE("gouge check paper.toml --json: 2817 particles and 143 sensors per plate on 570 x 250 mm plates") {
     gouge::test::TempDir tmp("fault_check");
     const fs::path out = tmp.path / "check.json";
     REQUIRE(gouge::test::run_gouge("check '" + kPaper + "' --json", out) == 0);

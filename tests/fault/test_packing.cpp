@@ -132,7 +132,7 @@ std::string error_of(const PackingSpec& s) {
 }  // namespace
 
 TEST_SUITE("packing") {
-  TEST_CASE("a few hundred disks with a gap: no overlaps (brute force), all inside") {
+  TEST_CASE("a few hundred disks with a gap: no overlaps (brute force) and all inside") {
     for (const double fraction : {0.2, 0.4, 0.45}) {
       CAPTURE(fraction);
       const PackingSpec s = small_spec(400, fraction, 0.05e-3);
@@ -171,14 +171,14 @@ TEST_SUITE("packing") {
     CHECK(std::count(p.radius.begin(), p.radius.end(), 0.6e-3) == 1408);
   }
 
-  TEST_CASE("sizes are mixed through the index order, not sorted") {
+  TEST_CASE("sizes are mixed through the index order and not sorted") {
     const Packing p = pack_disks(paper_spec());
     const auto first_small = std::find(p.radius.begin(), p.radius.end(), 0.6e-3);
     CHECK(first_small - p.radius.begin() < 50);
     CHECK_FALSE(std::is_sorted(p.radius.begin(), p.radius.end()));
   }
 
-  TEST_CASE("same seed gives identical output, another seed different output") {
+  TEST_CASE("same seed gives identical output and another seed different output") {
     const PackingSpec s = small_spec(300, 0.4, 0.02e-3);
     const Packing a = pack_disks(s);
     const Packing b = pack_disks(s);

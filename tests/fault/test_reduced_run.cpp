@@ -26,7 +26,7 @@ std::vector<double> read_all(hid_t file, const char* name) {
 }  // namespace
 
 TEST_SUITE("fault") {
-  TEST_CASE("reduced fault model: a short run writes every dataset, finite") {
+  TEST_CASE("reduced fault model: a short run writes every dataset and all are finite") {
     gouge::test::TempDir tmp("reduced_run");
     const fs::path out = tmp.path / "reduced.h5";
     const std::string scene = std::string(GOUGE_SOURCE_DIR) + "/scenarios/fault/reduced.toml";

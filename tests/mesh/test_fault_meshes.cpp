@@ -175,14 +175,14 @@ void check_plate(const ToothedPlateSpec& s, const MeshData& m) {
 
 TEST_SUITE("fault_mesh") {
 
-TEST_CASE("toothed plate, teeth up: count, placement, area, orientation and sets") {
+TEST_CASE("toothed plate with teeth up: count and placement and area and orientation and sets") {
   const ToothedPlateSpec s = small_plate(true);
   // floor((60 - 4 + 0.8) / 2.4) = floor(23.67) = 23 teeth.
   CHECK(expected_teeth(s) == 23);
   check_plate(s, gouge::mesh_toothed_plate(s));
 }
 
-TEST_CASE("toothed plate, teeth down (upper plate): the mirror image") {
+TEST_CASE("toothed plate with teeth down (upper plate): the mirror image") {
   const ToothedPlateSpec up = small_plate(true), down = small_plate(false);
   const MeshData a = gouge::mesh_toothed_plate(up), b = gouge::mesh_toothed_plate(down);
   check_plate(down, b);
@@ -195,7 +195,7 @@ TEST_CASE("toothed plate, teeth down (upper plate): the mirror image") {
   CHECK(std::abs(total_area(a) - total_area(b)) < 1e-4 * total_area(a));
 }
 
-TEST_CASE("toothed plate: teeth that fit exactly, touch the ends or touch each other") {
+TEST_CASE("toothed plate: teeth that fit exactly or touch the ends or touch each other") {
   SUBCASE("row exactly as wide as the plate, margin 0: the end teeth start at the corners") {
     ToothedPlateSpec s = small_plate(true);
     s.tooth_margin = 0;
@@ -234,7 +234,7 @@ TEST_CASE("toothed plate: teeth that fit exactly, touch the ends or touch each o
   }
 }
 
-TEST_CASE("toothed plate: fine at the teeth, coarse far away") {
+TEST_CASE("toothed plate: fine at the teeth and coarse far away") {
   const ToothedPlateSpec s = small_plate(true);
   const MeshData m = gouge::mesh_toothed_plate(s);
   const double ye = edge_y(s), r = s.tooth_diameter / 2;
@@ -267,7 +267,7 @@ TEST_CASE("toothed plate: fine at the teeth, coarse far away") {
   CHECK(far_max_area > 50 * near_max_area);
 }
 
-TEST_CASE("toothed plate: same spec, identical mesh; other shapes unaffected") {
+TEST_CASE("toothed plate: same spec gives an identical mesh and other shapes are unaffected") {
   const MeshData before = gouge::mesh_rectangle(0, 0, 0.05, 0.02, 0.004);
   const ToothedPlateSpec s = small_plate(false);
   const MeshData a = gouge::mesh_toothed_plate(s), b = gouge::mesh_toothed_plate(s);
@@ -335,7 +335,7 @@ TEST_CASE("toothed plate: bad input throws InputError naming the parameter") {
   }
 }
 
-TEST_CASE("toothed plates of the paper, 570 mm x 250 mm, teeth at 0.4 mm: size and time") {
+TEST_CASE("toothed plates of the paper (570 mm x 250 mm with teeth at 0.4 mm): size and time") {
   // Both plates of Figure 1a: the lower one (teeth up) below y = 0, the upper one above.
   std::size_t triangles = 0;
   const auto t0 = std::chrono::steady_clock::now();

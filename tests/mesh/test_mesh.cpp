@@ -135,7 +135,7 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libgmsh.so\n
 
 TEST_SUITE("mesh") {
 
-TEST_CASE("rectangle: area, orientation, sides and boundary") {
+TEST_CASE("rectangle: area and orientation and sides and boundary") {
   const double x0 = 0.1, y0 = -0.2, w = 0.6, h = 0.3;
   const MeshData m = gouge::mesh_rectangle(x0, y0, w, h, 0.03);
   REQUIRE(m.x.size() == m.y.size());
@@ -208,7 +208,7 @@ TEST_CASE("rectangle and disk: the same arguments give identical meshes") {
   check_same(a, gouge::mesh_disk(0, 0, 1, 0.1));
 }
 
-TEST_CASE("disk: area near pi r^2, boundary on the circle and counter-clockwise") {
+TEST_CASE("disk: area near pi r^2 with the boundary on the circle and counter-clockwise") {
   const double cx = 0.4, cy = -0.3, r = 0.05;
   const MeshData m = gouge::mesh_disk(cx, cy, r, r / 10);
   check_all_ccw(m);
@@ -233,7 +233,7 @@ TEST_CASE("disk: area near pi r^2, boundary on the circle and counter-clockwise"
   CHECK(std::abs(total_area(fine) - exact) < std::abs(area - exact));
 }
 
-TEST_CASE("half disk: area near pi r^2 / 2, all nodes at x >= cx, straight side on x = cx") {
+TEST_CASE("half disk: area near pi r^2 / 2 with all nodes at x >= cx and the straight side on x = cx") {
   const double cx = -0.2, cy = 0.1, r = 0.05;
   const MeshData m = gouge::mesh_half_disk(cx, cy, r, r / 10);
   check_all_ccw(m);
@@ -266,7 +266,7 @@ TEST_CASE("shapes reject bad arguments") {
   CHECK(gouge::mesh_rectangle(0, 0, 1, 1, 0.5).tri.size() > 0);
 }
 
-TEST_CASE("read_msh: the test square in MSH 4.1, 2.2 and binary 4.1") {
+TEST_CASE("read_msh: the test square in MSH 4.1 and 2.2 and binary 4.1") {
   const MeshData ref = gouge::read_msh((kMeshDir / "square_v41.msh").string());
   for (const std::string file : {"square_v41.msh", "square_v22.msh", "square_v41_binary.msh"}) {
     CAPTURE(file);
@@ -341,7 +341,7 @@ TEST_CASE("read_msh: every truncated copy throws InputError") {
   }
 }
 
-TEST_CASE("read_msh: every file in tests/data/bad_meshes throws InputError, quickly") {
+TEST_CASE("read_msh: every file in tests/data/bad_meshes throws InputError quickly") {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(kBadMeshDir))
     if (e.path().extension() == ".msh") files.push_back(e.path());
@@ -368,7 +368,7 @@ TEST_CASE("read_msh: every file in tests/data/bad_meshes throws InputError, quic
   CHECK(gouge::read_msh((kMeshDir / "square_v41.msh").string()).tri.size() == 14);
 }
 
-TEST_CASE("read_msh: never runs scripts (a .geo file named .msh, a .opt file beside it)") {
+TEST_CASE("read_msh: never runs scripts (a .geo file named .msh or a .opt file beside it)") {
   TempDir dir;
   const fs::path marker = dir.path() / "script_ran";
   const std::string script = "System \"touch '" + marker.string() + "'\";\n";
@@ -434,7 +434,7 @@ TEST_CASE("validate_mesh rejects broken meshes") {
   CHECK(fails(m));
 }
 
-TEST_CASE("translate_rotate keeps area, orientation and sets") {
+TEST_CASE("translate_rotate keeps area and orientation and sets") {
   const MeshData m = gouge::mesh_rectangle(0, 0, 0.6, 0.3, 0.05);
   const double angle = 0.7, dx = 2.0, dy = -1.0;
   const MeshData t = gouge::translate_rotate(m, dx, dy, angle);

@@ -1,5 +1,7 @@
 // Tests for H5Output: the HDF5 layout read back with the HDF5 C API, the XDMF index, errors,
-// and that a writer killed with SIGKILL leaves a file that opens.
+// that a writer killed with SIGKILL leaves a file that opens, and the append mode of a resume.
+// (The suite is not called "output": doctest's CTest discovery script has a variable of that
+// name, and a suite named like it loses its label.)
 #include <doctest/doctest.h>
 #include <hdf5.h>
 #include <signal.h>
@@ -172,8 +174,8 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 
 }  // namespace
 
-TEST_SUITE("output") {
-  TEST_CASE("H5Output writes series, metadata, mesh and snapshots in the documented layout") {
+TEST_SUITE("h5_output") {
+  TEST_CASE("H5Output writes series and metadata and mesh and snapshots in the documented layout") {
     TempDir dir;
     const std::string path = (dir.path() / "run.h5").string();
     write_example(path);
@@ -417,8 +419,8 @@ TEST_SUITE("output") {
   }
 }
 
-TEST_SUITE("output") {
-  TEST_CASE("H5Output append mode: reopen, truncate rows and snapshots, continue without gaps") {
+TEST_SUITE("h5_output") {
+  TEST_CASE("H5Output append mode: reopen and truncate rows and snapshots and continue without gaps") {
     TempDir dir;
     const std::string path = (dir.path() / "run.h5").string();
     write_example(path);  // 5 rows, 2 snapshots

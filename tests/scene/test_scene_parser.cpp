@@ -351,7 +351,7 @@ point = ["0 mm", "24 mm"]
     CHECK(e == "scene file '/nonexistent/dir/scene.toml' does not exist");
   }
 
-  TEST_CASE("error messages name file, line, key and allowed values") {
+  TEST_CASE("error messages name file and line and key and allowed values") {
     CHECK(error_of(replaced(kMinimal, "density =", "densty =")) ==
           "scene.toml:6: unknown key 'densty' in [[material]]; valid keys: name, density, young, "
           "poisson, damping");
@@ -431,7 +431,7 @@ point = ["0 mm", "24 mm"]
 }
 
 TEST_SUITE("scene") {
-  TEST_CASE("[checkpoint] keys and per-stage output rates, with their defaults and errors") {
+  TEST_CASE("checkpoint section keys and per-stage output rates with their defaults and errors") {
     const std::string stages =
         "[[stage]]\nname = \"a\"\nduration = \"1 ms\"\nseries_every = 5\nsnapshot_every = 0\n"
         "[[stage]]\nname = \"b\"\nduration = \"1 ms\"\n";

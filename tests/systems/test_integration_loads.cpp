@@ -24,7 +24,7 @@ void two_nodes(World& w) {
 }  // namespace
 
 TEST_SUITE("integration") {
-  TEST_CASE("constant force: v_{n+1/2} = v0 + (n+1) a dt, x_n = x0 + n v0 dt + n(n+1)/2 a dt^2") {
+  TEST_CASE("constant force: v_{n+1/2} = v0 + (n+1) a dt and x_n = x0 + n v0 dt + n(n+1)/2 a dt^2") {
     World w;
     two_nodes(w);
     w.nodes.velocity.x = {0.1, 0.1};
@@ -42,7 +42,7 @@ TEST_SUITE("integration") {
     CHECK(w.nodes.position.x[1] == doctest::Approx(0.5 + 0.1 * n * dt).epsilon(1e-12));
   }
 
-  TEST_CASE("a prescribed component follows its ramped value; the free one does not") {
+  TEST_CASE("a prescribed component follows its ramped value and the free one does not") {
     World w;
     two_nodes(w);
     w.gravity = {0.0, -3.0, 0.0};
@@ -70,7 +70,7 @@ TEST_SUITE("integration") {
     CHECK(w.nodes.work[0] == doctest::Approx(0.5 * 2.0 * (vx * vx + vy * vy)).epsilon(1e-12));
   }
 
-  TEST_CASE("traction and follower pressure on an edge give their resultants, half per node") {
+  TEST_CASE("traction and follower pressure on an edge give their resultants with half per node") {
     World w;
     two_nodes(w);
     w.tractions.node_a = {0, 0};

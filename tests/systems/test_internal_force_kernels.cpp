@@ -84,7 +84,7 @@ TEST_SUITE("internal_force") {
     CHECK(std::fabs(f.fy0 + f.fy1 + f.fy2) < 1e-9 * kMu);
   }
 
-  TEST_CASE("rate of deformation of a rigid spin is zero; of a stretch rate is that rate") {
+  TEST_CASE("rate of deformation of a rigid spin is zero and of a stretch rate is that rate") {
     const Tri x{0.0, 0.0, 1.0, 0.1, 0.2, 0.9};
     const double w = 3.0;
     const Tri spin{-w * x.y0, w * x.x0, -w * x.y1, w * x.x1, -w * x.y2, w * x.x2};
@@ -94,7 +94,7 @@ TEST_SUITE("internal_force") {
     CHECK(rate_of_deformation(x, stretch).xx == doctest::Approx(2.0));
   }
 
-  TEST_CASE("critical step: altitude over wave speed, lowered by damping") {
+  TEST_CASE("critical step: altitude over wave speed lowered by damping") {
     // eta = 2 h xi sqrt(E rho) gives zeta = 2 xi sqrt(E / (rho c^2)): with c^2 = E / rho, 2 xi.
     CHECK(highest_mode_damping(2 * 0.1 * 0.5 * std::sqrt(4.0 * 1.0), 1.0, 2.0, 0.1) ==
           doctest::Approx(1.0));
