@@ -318,6 +318,17 @@ RunSummary Simulation::run(const RunOptions& opt) {
       : !opt.output_path.empty()         ? default_checkpoint_path(opt.output_path)
                                          : std::string();
 
+  if (!checkpoint_path.empty()) {
+    const std::filesystem::path cp(checkpoint_path);
+    const auto dir = cp.has_parent_path() ? cp.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw InputError("checkpoint file '" + checkpoint_path + "': directory '" + dir.string() +
+                       "' does not exist");
+    if (absolute_or_empty(checkpoint_path) == header.results_path)
+      throw InputError("checkpoint file '" + checkpoint_path + "' is the results file");
+  }
+
   double balance = 0;  // the sample's balance error, read by the energy channel
   const std::vector<OutputChannel> channels = output_channels(*this, probes_, sensors_, balance);
   std::size_t row_width = 0;

@@ -270,6 +270,17 @@ TEST_SUITE("checkpoint") {
     // The results file is not a checkpoint.
     CHECK(test::run_gouge("resume '" + out.string() + "'", tmp.path / "g.log") == 2);
     CHECK(test::slurp(tmp.path / "g.log").find("is not a gouge checkpoint") != std::string::npos);
+    // A checkpoint file that cannot be written is refused before the run starts.
+    const fs::path other = tmp.path / "other.h5";
+    CHECK(test::run_gouge("run '" + kStaged + "' -q -o '" + other.string() + "' --checkpoint '" +
+                              (tmp.path / "no_dir" / "c.h5").string() + "'",
+                          tmp.path / "h.log") == 2);
+    CHECK(test::slurp(tmp.path / "h.log").find("does not exist") != std::string::npos);
+    CHECK(test::run_gouge("run '" + kStaged + "' -q -o '" + other.string() + "' --checkpoint '" +
+                              other.string() + "'",
+                          tmp.path / "i.log") == 2);
+    CHECK(test::slurp(tmp.path / "i.log").find("is the results file") != std::string::npos);
+    CHECK_FALSE(fs::exists(other));
   }
 
   TEST_CASE("in process: a checkpoint that does not fit the world or build is an InputError") {
