@@ -72,6 +72,11 @@ target_compile_definitions(gouge_tests PRIVATE
 add_dependencies(gouge_tests gouge)
 include(${doctest_DIR}/doctest.cmake)
 doctest_discover_tests(gouge_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ADD_LABELS 1)
+# doctest's CTest discovery splits a test name at ';' (the pieces match no test, run nothing and
+# pass) and drops the labels of a name with ','; this test fails on any such name.
+add_test(NAME test_names_are_ctest_safe
+         COMMAND sh -c "! '$<TARGET_FILE:gouge_tests>' --list-test-cases | grep -v '^\\[doctest\\]' | grep '[;,]'")
+set_tests_properties(test_names_are_ctest_safe PROPERTIES LABELS engine)
 
 add_executable(gouge_bench tools/bench/bench_main.cpp)
 target_link_libraries(gouge_bench PRIVATE gouge_engine)
@@ -81,3 +86,20 @@ set(GOUGE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy, scipy, h5py
 add_test(NAME python_tools COMMAND ${GOUGE_PYTHON} -m unittest discover -s tools/tests -t .
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(python_tools PROPERTIES LABELS python)
+
+# libFuzzer target for the scene reader (clang only; tools/fuzz/README.md). Built from the
+# reader's own sources, so the fuzz build does not need the rest of the engine.
+option(GOUGE_FUZZ "Build the libFuzzer target gouge_fuzz_scene (needs clang)" OFF)
+if(GOUGE_FUZZ)
+  add_executable(gouge_fuzz_scene tools/fuzz/fuzz_scene.cpp engine/scene/scene_parser.cpp
+                 engine/scene/units.cpp)
+  target_include_directories(gouge_fuzz_scene PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(gouge_fuzz_scene PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
+  target_link_options(gouge_fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(gouge_fuzz_scene PRIVATE tomlplusplus::tomlplusplus)
+  add_test(NAME fuzz_scene
+           COMMAND gouge_fuzz_scene -max_total_time=30 -rss_limit_mb=2048 -max_len=65536
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_scenes
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/verification)
+  set_tests_properties(fuzz_scene PROPERTIES LABELS fuzz)
+endif()

@@ -94,9 +94,11 @@ StepGraph::StepGraph(std::vector<System*> systems) : impl_(std::make_unique<Impl
     Impl* impl = impl_.get();
     System* s = systems[k];
     const Step every = std::max<Step>(1, s->every());
+    const bool samples = s->samples();
     impl_->nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-        impl_->graph, [s, impl, k, every](const tbb::flow::continue_msg&) {
+        impl_->graph, [s, impl, k, every, samples](const tbb::flow::continue_msg&) {
           if (impl->ctx.step % every != 0) return;  // off-step: no call, no timer
+          if (samples && !impl->ctx.sample) return;
           const auto t0 = std::chrono::steady_clock::now();
           s->run(impl->ctx);
           impl->seconds[k] +=

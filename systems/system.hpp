@@ -21,6 +21,8 @@ struct StepContext {
   Step step = 0;     // the step being taken: state goes from step to step + 1
   double time = 0;   // s, time of the state at `step`
   double dt = 0;     // s
+  bool sample = true;  // the state at `step` is a time-series sample: sampling systems
+                       // (energy, probes, sensors) run; the run loop sets it per stage rate
 };
 
 class System {
@@ -33,6 +35,9 @@ class System {
   // Cadence: the graph calls run() only on steps that are multiples of every() (>= 1). The node
   // stays in the graph on the other steps and is passed through without calling run().
   virtual Step every() const { return 1; }
+  // Sampling systems (energy, probes, sensors) run only on sample steps (StepContext::sample,
+  // set by the run loop from the stage's output rate); the graph skips them on the others.
+  virtual bool samples() const { return false; }
 };
 
 // Block size for parallel loops over nodes and elements: fixed, so per-block partial sums

@@ -8,6 +8,8 @@
 //                  [0, 0]), gravity_ramp (time >= 0, 0)
 //   [output]       file (string, "": SCENE.h5), series_every (int >= 1, 1), snapshot_every
 //                  (int >= 0, 0), energy (bool, true)
+//   [checkpoint]   file (string, "": RESULTS.checkpoint.h5), every_steps (int >= 0, 0: off),
+//                  every_wall (time >= 0, wall-clock, 0: off)
 //   [[material]]   name* (unique), density* (> 0), young* (pressure > 0), poisson*
 //                  (-1 < nu < 0.5), damping (ratio >= 0, 0)
 //   [[body]]       name* (unique), material* (a [[material]] name), group (string, name),
@@ -33,8 +35,10 @@
 //   [effects]      contact, friction, damping, loads, sensors, probes = "auto" | "on" | "off"
 //                  ("auto"; engine/effects.hpp)
 //   [[stage]]      name* (unique), duration* (time > 0), settle (bool), settle_ratio (0 < r < 1,
-//                  1e-3), min_duration (time >= 0), drag (rate >= 0, 1/s, 0); [[constraint]] and [[traction]] take
-//                  stage = "name" (a [[stage]]) to start with that stage
+//                  1e-3), min_duration (time >= 0), interface, normal_force, force_tolerance,
+//                  drag (rate >= 0, 1/s, 0), series_every (int >= 1), snapshot_every (int >= 0)
+//                  (both: [output]'s); [[constraint]] and [[traction]] take stage = "name" (a
+//                  [[stage]]) to start with that stage
 // Overrides "section.key=value" / "section.NAME-or-INDEX.key=value" edit the TOML tree first.
 #include <algorithm>
 #include <filesystem>
@@ -52,8 +56,8 @@ namespace {
 namespace fs = std::filesystem;
 using Keys = std::vector<std::string_view>;
 
-constexpr std::string_view kTableSections[] = {"run", "model", "output", "contact", "fault",
-                                               "effects"};
+constexpr std::string_view kTableSections[] = {"run",   "model",   "output",    "contact",
+                                               "fault", "effects", "checkpoint"};
 constexpr std::string_view kArraySections[] = {"material",    "body",        "constraint",
                                                "traction",    "probe",       "contact_law",
                                                "interface",   "sensors",     "stage"};
@@ -95,13 +99,13 @@ std::string trim(std::string_view s) {
 
 // A value as written, for range messages: "-5 kg/m^3" (quoted), 0.5, [ 1, 2 ].
 std::string value_text(const toml::node& n) {
-  if (const auto* s = n.as_string()) return "\"" + s->get() + "\"";
+  if (const auto* s = n.as_string()) return "\"" + clipped(s->get()) + "\"";
   if (const auto* i = n.as_integer()) return std::to_string(i->get());
   if (const auto* f = n.as_floating_point()) return format_number(f->get());
   if (const auto* a = n.as_array()) {
     std::ostringstream os;
     os << *a;
-    return os.str();
+    return clipped(os.str());
   }
   return describe_node(n);
 }
@@ -153,7 +157,7 @@ class Entry {
   void check_keys(std::string_view section, const Keys& valid) const {
     for (auto&& [k, v] : table_)
       if (std::find(valid.begin(), valid.end(), k.str()) == valid.end())
-        throw InputError(ctx_.at(v) + ": unknown key '" + std::string(k.str()) + "' in " +
+        throw InputError(ctx_.at(v) + ": unknown key '" + clipped(k.str()) + "' in " +
                          std::string(section) + "; valid keys: " + join(valid));
   }
 
@@ -348,6 +352,16 @@ void read_output(const Entry& e, OutputSpec& out) {
   out.snapshot_every = e.integer("snapshot_every").value_or(out.snapshot_every);
   e.check(out.snapshot_every >= 0, "snapshot_every", "must be >= 0 (0: first and last step only)");
   out.energy = e.boolean("energy").value_or(out.energy);
+}
+
+void read_checkpoint(const Entry& e, CheckpointSpec& c) {
+  e.check_keys("[checkpoint]", {"file", "every_steps", "every_wall"});
+  c.file = e.string("file").value_or(c.file);
+  c.every_steps = e.integer("every_steps").value_or(c.every_steps);
+  e.check(c.every_steps >= 0, "every_steps", "must be >= 0 (0: no checkpoints by step count)");
+  c.every_wall = e.quantity("every_wall", kTime, c.every_wall);
+  e.check(c.every_wall >= 0 && c.every_wall <= 1e9, "every_wall",
+          "must satisfy 0 <= every_wall <= 1e9 s (0: no checkpoints by wall-clock time)");
 }
 
 // `name` must be a [[material]] of the scene; the error lists the ones there are.
@@ -673,7 +687,8 @@ void read_fault(const Entry& e, FaultSpec& f) {
 
 StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {
   e.check_keys("[[stage]]", {"name", "duration", "settle", "settle_ratio", "min_duration",
-                             "interface", "normal_force", "force_tolerance", "drag"});
+                             "interface", "normal_force", "force_tolerance", "drag",
+                             "series_every", "snapshot_every"});
   StageSpec st;
   st.line = e.line();
   st.name = entry_name(e, "stage", seen);
@@ -695,6 +710,12 @@ StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {
           "must satisfy 0 < force_tolerance < 1");
   st.drag = e.quantity("drag", kAngularVelocity, 0.0);
   e.check(st.drag >= 0, "drag", "must be >= 0 (1/s)");
+  st.series_every = e.integer("series_every");
+  if (st.series_every) e.check(*st.series_every >= 1, "series_every", "must be >= 1");
+  st.snapshot_every = e.integer("snapshot_every");
+  if (st.snapshot_every)
+    e.check(*st.snapshot_every >= 0, "snapshot_every",
+            "must be >= 0 (0: no snapshots during the stage)");
   return st;
 }
 
@@ -789,10 +810,10 @@ void check_sections(const Context& ctx, const toml::table& root) {
         throw InputError(ctx.at(v) + ": '" + name + "' must be a table: write [" + name + "] once");
     } else if (!is_array_section(name)) {
       if (v.is_table() || v.is_array_of_tables())
-        throw InputError(ctx.at(v) + ": unknown section [" + name +
+        throw InputError(ctx.at(v) + ": unknown section [" + clipped(name) +
                          "]; valid sections: " + valid_sections());
       throw InputError(
-          ctx.at(v) + ": unknown key '" + name +
+          ctx.at(v) + ": unknown key '" + clipped(name) +
           "' at the top level (keys belong in a section); valid sections: " + valid_sections());
     }
   }
@@ -807,6 +828,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   SceneSpec spec;
   spec.path = path;
   spec.text = text;
+  spec.overrides = overrides;
   spec.name =
       from_string || fs::path(path).stem().empty() ? "scene" : fs::path(path).stem().string();
 
@@ -829,6 +851,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   read_run(section("run"), spec.run);
   read_model(section("model"), spec.model);
   read_output(section("output"), spec.output);
+  read_checkpoint(section("checkpoint"), spec.checkpoint);
   spec.contact.present = root.contains("contact");
   read_contact(section("contact"), spec.contact);
   spec.fault.present = root.contains("fault");
@@ -883,6 +906,13 @@ SceneSpec parse_scene_file(const std::string& path, const std::vector<std::strin
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError("scene file '" + path + "' does not exist");
   if (fs::is_directory(path, ec)) throw InputError("scene file '" + path + "' is a directory");
+  // A scene is a few kB (meshes live in .msh files): refuse to read an enormous file whole.
+  constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxSceneBytes)
+    throw InputError("scene file '" + path + "' is " + std::to_string(bytes) +
+                     " bytes; scene files are limited to " + std::to_string(kMaxSceneBytes) +
+                     " bytes (16 MiB)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("scene file '" + path + "' cannot be read");
   std::ostringstream text;

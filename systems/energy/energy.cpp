@@ -9,8 +9,8 @@
 
 namespace gouge {
 
-Energy::Energy(World& world, std::vector<ForceChannel> channels, Step every)
-    : world_(world), channels_(std::move(channels)), every_(every < 1 ? 1 : every) {
+Energy::Energy(World& world, std::vector<ForceChannel> channels)
+    : world_(world), channels_(std::move(channels)) {
   node_chunks_ = chunk_ranges(world_.bodies.node_ranges(BodyKind::Deformable), kBlock);
   elements_ = world_.bodies.element_ranges(BodyKind::Deformable);
 }
@@ -28,6 +28,7 @@ Access Energy::access() const {
 }
 
 void Energy::run(const StepContext& ctx) {
+  if (!ctx.sample) return;
   World& w = world_;
   const auto& v = w.nodes.velocity;
   const double* m = w.nodes.mass.data();

@@ -7,10 +7,9 @@
 
 namespace gouge {
 
-Probes::Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceChannel> channels,
-               Step every)
+Probes::Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceChannel> channels)
     : world_(world), probes_(std::move(probes)), channels_(std::move(channels)),
-      every_(every < 1 ? 1 : every), values_(4 * probes_.size(), 0.0) {
+      values_(4 * probes_.size(), 0.0) {
   for (const auto& p : probes_)
     rigid_.push_back(world_.rigid.of_body.empty()
                          ? -1
@@ -28,6 +27,7 @@ Access Probes::access() const {
 }
 
 void Probes::run(const StepContext& ctx) {
+  if (!ctx.sample) return;
   const auto& n = world_.nodes;
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const auto i = static_cast<std::size_t>(probes_[k].node);

@@ -14,7 +14,7 @@
 using gouge::test::read_all;
 
 TEST_SUITE("fault") {
-  TEST_CASE("demo: consolidation ends by its criterion, shearing keeps mu finite and positive") {
+  TEST_CASE("demo: consolidation ends by its criterion and shearing keeps mu finite and positive") {
     gouge::test::TempDir tmp("demo_run");
     auto sim = gouge::test::load_sim("demo.toml", {"run.end_time=\"22 ms\""});
     gouge::RunOptions opt;

@@ -217,7 +217,7 @@ velocity = [-1, 0]
     row.name = "s";
     const double points[2][2] = {{0.12, 0.21}, {0.19, 0.24}};
     for (const auto& p : points) REQUIRE(locate_sensor(w, BodyId(0), p[0], p[1], row));
-    Sensors sensors(w, {row}, {}, 1);
+    Sensors sensors(w, {row}, {});
     const double cx = w.rigid.cx[0], cy = w.rigid.cy[0];
     double worst = 0;
     for (int n = 0; n < 400; ++n) {

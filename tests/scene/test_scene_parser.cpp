@@ -351,13 +351,13 @@ point = ["0 mm", "24 mm"]
     CHECK(e == "scene file '/nonexistent/dir/scene.toml' does not exist");
   }
 
-  TEST_CASE("error messages name file, line, key and allowed values") {
+  TEST_CASE("error messages name file and line and key and allowed values") {
     CHECK(error_of(replaced(kMinimal, "density =", "densty =")) ==
           "scene.toml:6: unknown key 'densty' in [[material]]; valid keys: name, density, young, "
           "poisson, damping");
     CHECK(has(error_of(kMinimal + "[solver]\ntol = 1\n"),
               "scene.toml:16: unknown section [solver]; valid sections: [run], [model], [output], "
-              "[contact], [fault], [effects], [[material]], [[body]]"));
+              "[contact], [fault], [effects], [checkpoint], [[material]], [[body]]"));
     CHECK(has(error_of("[run]\nsteps = 10\nx = [1,\n"), "scene.toml:3:9: TOML syntax error: "));
     CHECK(error_of(replaced(kMinimal, "\"2.5 MPa\"", "\"2.5 m\"")) ==
           "scene.toml:7: key 'material.rubber.young': \"2.5 m\" has dimension m but a pressure "
@@ -427,5 +427,39 @@ point = ["0 mm", "24 mm"]
                                 "element_size = \"1 mm\"\nfile = \"a.msh\"")),
               "key 'body.block.file': does not apply to shape = \"rectangle\" (keys for rectangle: "
               "origin, size, element_size, symmetric)"));
+  }
+}
+
+TEST_SUITE("scene") {
+  TEST_CASE("checkpoint section keys and per-stage output rates with their defaults and errors") {
+    const std::string stages =
+        "[[stage]]\nname = \"a\"\nduration = \"1 ms\"\nseries_every = 5\nsnapshot_every = 0\n"
+        "[[stage]]\nname = \"b\"\nduration = \"1 ms\"\n";
+    const SceneSpec s = parse_scene_text(
+        kMinimal + "[checkpoint]\nfile = \"c.h5\"\nevery_steps = 1000\nevery_wall = \"10 min\"\n" + stages,
+        "scene.toml", {"checkpoint.every_steps=2000"});
+    CHECK(s.checkpoint.file == "c.h5");
+    CHECK(s.checkpoint.every_steps == 2000);
+    CHECK(s.checkpoint.every_wall == 600.0);
+    CHECK(s.overrides == std::vector<std::string>{"checkpoint.every_steps=2000"});
+    REQUIRE(s.stages.size() == 2);
+    CHECK(s.stages[0].series_every == 5);
+    CHECK(s.stages[0].snapshot_every == 0);
+    CHECK_FALSE(s.stages[1].series_every);
+    CHECK_FALSE(s.stages[1].snapshot_every);
+    const SceneSpec d = parse_scene_text(kMinimal, "scene.toml");
+    CHECK(d.checkpoint.file.empty());
+    CHECK(d.checkpoint.every_steps == 0);
+    CHECK(d.checkpoint.every_wall == 0.0);
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nevery = 5\n"),
+              "scene.toml:17: unknown key 'every' in [checkpoint]; valid keys: file, every_steps, every_wall"));
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nevery_steps = -1\n"),
+              "key 'checkpoint.every_steps': -1 is out of range: must be >= 0"));
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nevery_wall = \"5 m\"\n"), "key 'checkpoint.every_wall'"));
+    CHECK(has(error_of(kMinimal + "[checkpoint]\nfile = 3\n"), "key 'checkpoint.file': expected a string"));
+    CHECK(has(error_of(kMinimal + replaced(stages, "series_every = 5", "series_every = 0")),
+              "key 'stage.a.series_every': 0 is out of range: must be >= 1"));
+    CHECK(has(error_of(kMinimal + replaced(stages, "snapshot_every = 0", "snapshot_every = -2")),
+              "key 'stage.a.snapshot_every': -2 is out of range"));
   }
 }
