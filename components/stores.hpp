@@ -64,7 +64,8 @@ struct ElementStore {
   std::vector<double> slot_fx, slot_fy;  // 3 per element: [3 e + local]
   std::vector<double> dissipated;  // element.dissipated: viscous work, J/m (only with damping)
   // element.boundary: bit k set when edge k (node k -> node (k+1) % 3) is on its body's
-  // boundary; triangles with a boundary edge are the only ones that can touch another body.
+  // boundary; only triangles with a node on the boundary can touch another body, and only
+  // boundary edges carry contact forces.
   std::vector<std::uint8_t> boundary;
 
   std::size_t size() const { return area0.size(); }

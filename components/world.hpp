@@ -73,7 +73,8 @@ struct EnergyState {
   double strain = 0.0;
   double external_work = 0.0;  // loads and prescribed motion
   double viscous = 0.0;        // dissipated by the eta D term
-  double contact = 0.0;        // penalty energy p * integral (phi_a + phi_b) over overlaps
+  double contact = 0.0;        // penalty energy: p * integral (phi_a + phi_b) over overlaps,
+                               // plus the tangential springs pt slip^2 / 2
   double friction = 0.0;       // dissipated by Coulomb friction
   double initial_total = std::numeric_limits<double>::quiet_NaN();
   Step sampled_step = -1;

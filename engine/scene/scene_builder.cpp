@@ -13,6 +13,7 @@
 #include "engine/mesh/mesh.hpp"
 #include "engine/mesh/mesh_mirror.hpp"
 #include "engine/mesh/mesh_order.hpp"
+#include "systems/contact_search/contact_search.hpp"
 #include "systems/internal_force/internal_force_kernels.hpp"
 
 namespace gouge {
@@ -118,10 +119,9 @@ void build_contact(const SceneSpec& spec, World& w) {
   double h = std::numeric_limits<double>::infinity();
   const auto& p = w.nodes.reference;
   const auto& el = w.elements;
-  for (std::size_t e = 0; e < el.size(); ++e)
-    if (el.boundary[e])
-      h = std::min(h, cst::min_altitude({p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
-                                         p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]}));
+  for (const auto e : contact_capable_elements(w))
+    h = std::min(h, cst::min_altitude({p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
+                                       p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]}));
   w.contact.buffer = c.buffer.value_or(0.25 * h);
 }
 
@@ -166,8 +166,8 @@ DtBudget compute_dt_budget(const World& w) {
       const double pen = laws.penalty[laws.index(a, o)];
       if (pen > pmax[a.index()]) pmax[a.index()] = pen, partner[a.index()] = w.materials[o].name;
     }
-  for (std::size_t e = 0; e < el.size(); ++e) {
-    if (!el.boundary[e]) continue;
+  for (const auto ei : contact_capable_elements(w)) {
+    const auto e = static_cast<std::size_t>(ei);
     const Material& mat = w.materials[el.material[e]];
     const double pen = pmax[el.material[e].index()];
     if (!(pen > 0)) continue;

@@ -23,7 +23,9 @@ class ContactForce final : public System {
   std::vector<double> block_sums_;  // per block: dissipation, then fx, fy per interface
 };
 
-// Penalty energy of all overlapping pairs at the current positions, J/m (block-ordered sum).
+// Penalty energy of all overlapping pairs at the current positions, J/m (block-ordered sum):
+// the normal penalty energy p int_S (phi_a + phi_b) dA plus the elastic energy of the
+// tangential (friction) springs in their current slip state.
 double total_contact_energy(const World& world);
 
 }  // namespace gouge

@@ -125,17 +125,19 @@ inline bool clip_segment(const Tri& t, P2 a, P2 b, double& s0, double& s1) {
 //   i0 = int phi_t ds, i1 = int s phi_t ds, j[k] = int w_k(s) phi_t ds  over [s0, s1].
 // phi_t = 3 min_k w_k(s) is linear between the breakpoints s where two w_k are equal (the segment
 // crosses a median of t), so each piece is integrated by Simpson's rule, exact for the quadratic
-// products (linear phi times linear weight).
+// products (linear phi times linear weight). kFull = false computes s0, s1 and i0 only (the
+// trapezoid rule, exact for the linear pieces), for edges that carry no force.
 struct EdgeIntegrals {
   SegmentBary bary;  // barycentric coordinates of t along the edge
   double s0, s1;
   double i0, i1, j[3];
 };
 
-inline bool integrate_edge(const Tri& t, P2 a, P2 b, EdgeIntegrals& e) {
+// The same from the barycentric coordinates of t along the edge, already in e.bary.
+template <bool kFull = true>
+inline bool integrate_segment(EdgeIntegrals& e) {
   e.i0 = e.i1 = e.j[0] = e.j[1] = e.j[2] = 0.0;
   e.s0 = e.s1 = 0.0;
-  if ((a.x == b.x && a.y == b.y) || !segment_bary(t, a, b, e.bary)) return false;
   if (!clip_interval(e.bary, e.s0, e.s1)) return false;
   const SegmentBary& w = e.bary;
   double cut[5];
@@ -164,16 +166,70 @@ inline bool integrate_edge(const Tri& t, P2 a, P2 b, EdgeIntegrals& e) {
     const double sa = cut[i], sb = cut[i + 1], h = sb - sa;
     const double fb = phi_at(sb);
     if (h > 0.0) {
-      const double sm = 0.5 * (sa + sb), fm = 0.5 * (fa + fb);
-      const double c = h / 6.0;
       e.i0 += 0.5 * h * (fa + fb);
-      e.i1 += c * (sa * fa + 4.0 * sm * fm + sb * fb);
-      for (int k = 0; k < 3; ++k)
-        e.j[k] += c * (w.at(k, sa) * fa + 4.0 * w.at(k, sm) * fm + w.at(k, sb) * fb);
+      if constexpr (kFull) {
+        const double sm = 0.5 * (sa + sb), fm = 0.5 * (fa + fb);
+        const double c = h / 6.0;
+        e.i1 += c * (sa * fa + 4.0 * sm * fm + sb * fb);
+        for (int k = 0; k < 3; ++k)
+          e.j[k] += c * (w.at(k, sa) * fa + 4.0 * w.at(k, sm) * fm + w.at(k, sb) * fb);
+      }
     }
     fa = fb;
   }
   return true;
+}
+
+template <bool kFull = true>
+inline bool integrate_edge(const Tri& t, P2 a, P2 b, EdgeIntegrals& e) {
+  e.i0 = e.i1 = e.j[0] = e.j[1] = e.j[2] = 0.0;
+  e.s0 = e.s1 = 0.0;
+  if ((a.x == b.x && a.y == b.y) || !segment_bary(t, a, b, e.bary)) return false;
+  return integrate_segment<kFull>(e);
+}
+
+// Overlap integrals from the boundary of the overlap S = c ∩ t (both convex). With c_t the
+// centroid of t, the field Psi_t = (x - c_t)(1 + 2 phi_t)/6 has div Psi_t = phi_t: 1 - phi_t is
+// positively homogeneous of degree one about c_t (phi_t falls linearly along every ray from the
+// centroid, 1 there, 0 on the boundary), so (x - c_t).grad phi_t = phi_t - 1, and Psi_t is
+// continuous (no terms on the medians). Hence, by the divergence theorem,
+//   int_S phi_t dA = |S| / 3 + (1/3) sum over the edges x(s) = p + s e of c inside t of
+//                    cross(p - c_t, e) int phi_t ds,
+// since (x - c_t) . L n = cross(p - c_t, e) is constant along an edge (L n = (e_y, -e_x)) and
+// phi_t = 0 on t's own edges. The area |S| comes from clipping c by t (robust where edges
+// nearly coincide, unlike a boundary sum of O(A) terms that must cancel).
+inline P2 centroid_of(const Tri& t) {
+  return {(t.p[0].x + t.p[1].x + t.p[2].x) / 3.0, (t.p[0].y + t.p[1].y + t.p[2].y) / 3.0};
+}
+
+// Area of a ∩ b, m^2: a clipped by the three inner half-planes of b (Sutherland-Hodgman with
+// the edge functions cross(b_{k+1} - b_k, x - b_k) >= 0), then the shoelace formula.
+inline double overlap_area(const Tri& a, const Tri& b) {
+  P2 buf[2][9];
+  int n = 3;
+  for (int k = 0; k < 3; ++k) buf[0][k] = a.p[k];
+  int cur = 0;
+  for (int k = 0; k < 3 && n > 0; ++k) {
+    const P2 o = b.p[k], e = sub(b.p[(k + 1) % 3], o);
+    const P2* in = buf[cur];
+    P2* out = buf[1 - cur];
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const P2 p = in[i], q = in[(i + 1) % n];
+      const double gp = cross(e, sub(p, o)), gq = cross(e, sub(q, o));
+      if (gp >= 0.0) out[m++] = p;
+      if ((gp > 0.0 && gq < 0.0) || (gp < 0.0 && gq > 0.0)) {
+        const double r = gp / (gp - gq);
+        out[m++] = {p.x + r * (q.x - p.x), p.y + r * (q.y - p.y)};
+      }
+    }
+    n = m;
+    cur = 1 - cur;
+  }
+  double a2 = 0.0;
+  const P2* v = buf[cur];
+  for (int i = 1; i + 1 < n; ++i) a2 += cross(sub(v[i], v[0]), sub(v[i + 1], v[0]));
+  return std::fmax(0.0, 0.5 * a2);
 }
 
 // Input of one triangle pair. Each pair is evaluated once (both orderings inside).
@@ -194,11 +250,23 @@ struct PairState {
   double slip[6];
 };
 
+// Elastic energy of the tangential springs of a pair, J/m: pt slip^2 / 2 per edge (the
+// friction force per edge is pt slip, N/m).
+inline double tangential_energy(const double* slip, double tangential_penalty) {
+  double s2 = 0.0;
+  for (int k = 0; k < 6; ++k) s2 += slip[k] * slip[k];
+  return 0.5 * tangential_penalty * s2;
+}
+
 struct PairResult {
   P2 fa[3], fb[3];      // total nodal forces on a and b, N/m (normal + friction)
   double normal_force;  // sum over contributing edges of fn = p L int phi ds, N/m (diagnostic)
-  double dissipation;   // frictional work dissipated this step, J/m
-  bool overlap;         // some flagged edge segment lies inside the other triangle
+  // Frictional work dissipated this step, J/m: mu fn times the slip beyond the cap, plus the
+  // energy pt slip^2 / 2 of a tangential spring whose edge leaves the overlap (slip reset).
+  double dissipation;
+  bool overlap;         // some edge segment of one triangle lies inside the other
+  double ia, ib;        // int_S phi_a dA, int_S phi_b dA over the overlap S, m^2 (energy
+                        // p (ia + ib), J/m)
 };
 
 namespace detail {
@@ -218,19 +286,39 @@ struct Friction {
 //   target node k: +p (e_y, -e_x) int w_k(s) phi_t ds  (reaction at the same material point).
 // Both distributions keep the moment of every point force (sum N_k x_k = x), so linear and
 // angular momentum are conserved exactly.
+// Also adds (1/3) cross(p - c_t, e) int phi_t ds of every edge of c inside t (flagged or not)
+// to `it` (see the overlap integrals above). wc[j] are the barycentric coordinates in t of c's
+// node j (the edge from node k to k + 1 runs from wc[k] to wc[k + 1], affinely).
 template <bool kFriction>
-inline void contactor_pass(const Tri& c, const Tri& t, std::uint8_t mask, double p,
-                           const Friction& fr, P2* fc, P2* ft, double& fn_sum, double& diss,
-                           bool& overlap) {
+inline void contactor_pass(const Tri& c, const double (*wc)[3], P2 ct, std::uint8_t mask,
+                           double p, const Friction& fr, P2* fc, P2* ft, double& fn_sum,
+                           double& diss, bool& overlap, double& it) {
   for (int k = 0; k < 3; ++k) {
     EdgeIntegrals e;
     const int ka = k, kb = (k + 1) % 3;
     const P2 a = c.p[ka], b = c.p[kb];
-    if (!((mask >> k) & 1u) || !integrate_edge(t, a, b, e)) {
-      if constexpr (kFriction) fr.slip[k] = 0.0;  // no overlap for this edge: slip resets
+    const bool flagged = (mask >> k) & 1u;
+    bool inside = !(a.x == b.x && a.y == b.y);
+    if (inside) {
+      for (int m = 0; m < 3; ++m) {
+        e.bary.w0[m] = wc[ka][m];
+        e.bary.dw[m] = wc[kb][m] - wc[ka][m];
+      }
+      inside = flagged ? integrate_segment<true>(e) : integrate_segment<false>(e);
+    }
+    if (!inside || !flagged) {
+      if constexpr (kFriction) {  // no force on this edge: the slip resets and the energy of
+        diss += 0.5 * fr.pt * fr.slip[k] * fr.slip[k];  // its tangential spring is lost
+        fr.slip[k] = 0.0;
+      }
+      if (inside) {
+        overlap = true;
+        it += cross(sub(a, ct), sub(b, a)) * e.i0 / 3.0;
+      }
       continue;
     }
     overlap = true;
+    it += cross(sub(a, ct), sub(b, a)) * e.i0 / 3.0;
     const double ex = b.x - a.x, ey = b.y - a.y;
     const double gx = p * ey, gy = -p * ex;  // p L n_c
     fc[ka].x -= gx * (e.i0 - e.i1);
@@ -282,21 +370,82 @@ inline void contactor_pass(const Tri& c, const Tri& t, std::uint8_t mask, double
   }
 }
 
+// The part of -dE/dx (E = p int_S (phi_a + phi_b) dA) that the boundary integrals above miss
+// when a triangle changes area: phi is fixed in material coordinates, so moving node j of a
+// changes int_S phi_a dA also through the area element, d(dA)/dx_j = grad w_j^a dA (tr L).
+// -dE/dx_j therefore has the extra term -p (int_S phi_a dA) grad w_j^a, an isotropic stress
+// p ia / A_a in a (zero net force and moment, so momentum is untouched). Without it the contact
+// does work p ia tr L_a that its energy does not account for.
+inline void add_area_terms(const Tri& t, double p, double it, P2* ft) {
+  const double inv = 1.0 / twice_area(t);
+  for (int k = 0; k < 3; ++k) {
+    const P2 a = t.p[(k + 1) % 3], b = t.p[(k + 2) % 3];
+    ft[k].x -= p * it * (a.y - b.y) * inv;
+    ft[k].y -= p * it * (b.x - a.x) * inv;
+  }
+}
+
+// Axis-aligned boxes of the two triangles overlap (touching counts).
+inline bool boxes_touch(const Tri& a, const Tri& b) {
+  const double ax0 = std::fmin(a.p[0].x, std::fmin(a.p[1].x, a.p[2].x));
+  const double ax1 = std::fmax(a.p[0].x, std::fmax(a.p[1].x, a.p[2].x));
+  const double bx0 = std::fmin(b.p[0].x, std::fmin(b.p[1].x, b.p[2].x));
+  const double bx1 = std::fmax(b.p[0].x, std::fmax(b.p[1].x, b.p[2].x));
+  if (ax0 > bx1 || bx0 > ax1) return false;
+  const double ay0 = std::fmin(a.p[0].y, std::fmin(a.p[1].y, a.p[2].y));
+  const double ay1 = std::fmax(a.p[0].y, std::fmax(a.p[1].y, a.p[2].y));
+  const double by0 = std::fmin(b.p[0].y, std::fmin(b.p[1].y, b.p[2].y));
+  const double by1 = std::fmax(b.p[0].y, std::fmax(b.p[1].y, b.p[2].y));
+  return !(ay0 > by1 || by0 > ay1);
+}
+
+// Barycentric coordinates in t of the three nodes of c; false if all of them lie strictly
+// outside one edge of t (then no edge of c enters t: a separating line).
+// The same arithmetic as barycentric() (bitwise), with t's area inverted once; t must be
+// non-degenerate.
+inline bool node_bary(const Tri& t, const Tri& c, double (*w)[3]) {
+  const double inv = 1.0 / twice_area(t);
+  bool sep[3] = {true, true, true};
+  for (int j = 0; j < 3; ++j) {
+    const P2 q = c.p[j];
+    for (int k = 0; k < 3; ++k) {
+      w[j][k] = cross(sub(t.p[(k + 1) % 3], q), sub(t.p[(k + 2) % 3], q)) * inv;
+      sep[k] = sep[k] && w[j][k] < 0.0;
+    }
+  }
+  return !(sep[0] || sep[1] || sep[2]);
+}
+
 template <bool kFriction>
 inline PairResult pair_forces_impl(const PairInput& in, double* slip) {
   PairResult r{};
-  if (!non_degenerate(in.a) || !non_degenerate(in.b)) {  // a collapsed triangle has no potential
+  double wab[3][3], wba[3][3];  // nodes of a in b, nodes of b in a
+  // A collapsed triangle has no potential; triangles whose boxes are apart or that are
+  // separated by an edge line of either do not overlap.
+  if (!non_degenerate(in.a) || !non_degenerate(in.b) || !boxes_touch(in.a, in.b) ||
+      !node_bary(in.b, in.a, wab) || !node_bary(in.a, in.b, wba)) {
     if constexpr (kFriction)
-      for (int k = 0; k < 6; ++k) slip[k] = 0.0;
+      for (int k = 0; k < 6; ++k) {
+        r.dissipation += 0.5 * in.tangential_penalty * slip[k] * slip[k];
+        slip[k] = 0.0;
+      }
     return r;
   }
+  const P2 ca = centroid_of(in.a), cb = centroid_of(in.b);
   const Friction fab{in.va, in.vb, in.mu, in.tangential_penalty, in.dt, slip};
   const Friction fba{in.vb, in.va, in.mu, in.tangential_penalty, in.dt,
                      kFriction ? slip + 3 : nullptr};
-  contactor_pass<kFriction>(in.a, in.b, in.edges_a, in.penalty, fab, r.fa, r.fb, r.normal_force,
-                            r.dissipation, r.overlap);
-  contactor_pass<kFriction>(in.b, in.a, in.edges_b, in.penalty, fba, r.fb, r.fa, r.normal_force,
-                            r.dissipation, r.overlap);
+  contactor_pass<kFriction>(in.a, wab, cb, in.edges_a, in.penalty, fab, r.fa, r.fb,
+                            r.normal_force, r.dissipation, r.overlap, r.ib);
+  contactor_pass<kFriction>(in.b, wba, ca, in.edges_b, in.penalty, fba, r.fb, r.fa,
+                            r.normal_force, r.dissipation, r.overlap, r.ia);
+  if (r.overlap) {
+    const double third = overlap_area(in.a, in.b) / 3.0;
+    r.ia = std::fmax(0.0, r.ia + third);  // round-off of a vanishing overlap
+    r.ib = std::fmax(0.0, r.ib + third);
+    add_area_terms(in.a, in.penalty, r.ia, r.fa);
+    add_area_terms(in.b, in.penalty, r.ib, r.fb);
+  }
   return r;
 }
 
@@ -396,10 +545,14 @@ inline void overlap_integrals(const Tri& a, const Tri& b, double& ia, double& ib
 // (the first term from phi_a(x - u), the second from the moving part of dS, where phi_a = 0), and
 // int_S grad phi_a dA = int_{db ∩ a} phi_a n_b dGamma (phi_a = 0 on da), so
 //   dE/du = p int_{da ∩ b} phi_b n_a dGamma - p int_{db ∩ a} phi_a n_b dGamma = -sum_k fa_k,
-// the sum of both orderings on a's nodes. The same holds for rigid rotations. For a deformation
-// moving node j of a alone, -dE/dx_j = fa_j - p (int_S phi_a dA) grad w_j^a (phi_a is fixed in
-// material coordinates, d phi_a/dx_j = -w_j grad phi_a, then the divergence theorem): the
-// distribution is energy-consistent only for area-preserving motions of each triangle.
+// the sum of both orderings' boundary terms on a's nodes. The same holds for rigid rotations.
+// For a deformation moving node j of a alone, the boundary terms give -dE/dx_j only up to
+// -p (int_S phi_a dA) grad w_j^a (phi_a is fixed in material coordinates, d phi_a/dx_j =
+// -w_j grad phi_a, then the divergence theorem); the kernel adds that term (add_area_terms),
+// so its forces are -dE/dx for any motion of the six nodes. Summed over the pairs of two
+// bodies, the terms of edges inside a body cancel between the two triangles that share them,
+// which is why only boundary edges are integrated for the forces, and why every triangle with
+// a boundary node must take part (contact_capable_elements).
 inline double pair_energy(const Tri& a, const Tri& b, double penalty) {
   double ia = 0.0, ib = 0.0;
   overlap_integrals(a, b, ia, ib);

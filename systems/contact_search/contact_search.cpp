@@ -11,10 +11,26 @@ namespace gouge {
 
 bool needs_contact(const World& w) { return w.bodies.size() >= 2 && w.contact_laws.materials > 0; }
 
+std::vector<std::int32_t> contact_capable_elements(const World& w) {
+  const auto& el = w.elements;
+  std::vector<std::uint8_t> on_boundary(w.nodes.size(), 0);
+  for (std::size_t e = 0; e < el.size(); ++e)
+    for (int k = 0; k < 3; ++k)
+      if ((el.boundary[e] >> k) & 1u)
+        on_boundary[static_cast<std::size_t>(el.node[k][e])] =
+            on_boundary[static_cast<std::size_t>(el.node[(k + 1) % 3][e])] = 1;
+  std::vector<std::int32_t> out;
+  for (std::size_t e = 0; e < el.size(); ++e)
+    if (on_boundary[static_cast<std::size_t>(el.node[0][e])] ||
+        on_boundary[static_cast<std::size_t>(el.node[1][e])] ||
+        on_boundary[static_cast<std::size_t>(el.node[2][e])])
+      out.push_back(static_cast<std::int32_t>(e));
+  return out;
+}
+
 ContactSearch::ContactSearch(World& world) : world_(world) {
   const auto& el = world_.elements;
-  for (std::size_t e = 0; e < el.size(); ++e)
-    if (el.boundary[e]) candidates_.push_back(static_cast<std::int32_t>(e));
+  candidates_ = contact_capable_elements(world_);
   element_body_.resize(el.size());
   for (std::size_t e = 0; e < el.size(); ++e) element_body_[e] = el.body[e].value;
   world_.nodes.channel(ForceChannel::Contact).resize(world_.nodes.size());

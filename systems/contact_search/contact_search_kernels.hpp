@@ -7,8 +7,8 @@
 // plate triangles) the elements are split into size groups in powers of two, each with its own
 // grid (a hierarchy in the spirit of Munjiza's multi-grid variants), see contact_search_kernels.cpp.
 //
-// Only contact-capable elements (those with a boundary edge, PHYSICS.md section 2) enter the
-// search, and only they size the cells.
+// Only contact-capable elements (those with a node on their body's boundary, PHYSICS.md section
+// 2; see contact_capable_elements) enter the search, and only they size the cells.
 #pragma once
 #include <cmath>
 #include <cstddef>

@@ -17,6 +17,7 @@ Access Energy::access() const {
   if (!world_.nodes.work.empty()) a.reads.push_back("node.work");
   if (!world_.elements.dissipated.empty()) a.reads.push_back("element.dissipated");
   if (world_.contact_laws.materials > 0) a.reads.insert(a.reads.end(), {"contact.pairs", "contact.totals"});
+  if (world_.contact_laws.any_friction()) a.reads.push_back("contact.slip");
   a.writes = {"energy.totals"};
   return a;
 }

@@ -95,6 +95,18 @@ bool finite(const PairResult& r) {
   return ok;
 }
 
+// The area terms of the kernel: -p (int_S phi_own dA) grad w_j on each node (see
+// add_area_terms), from the independent polygon integrals.
+void area_terms(const PairInput& in, P2* fa, P2* fb) {
+  double ia = 0, ib = 0;
+  overlap_integrals(in.a, in.b, ia, ib);
+  for (int j = 0; j < 3; ++j) {
+    const P2 ga = barycentric_gradient(in.a, j), gb = barycentric_gradient(in.b, j);
+    fa[j] = {-in.penalty * ia * ga.x, -in.penalty * ia * ga.y};
+    fb[j] = {-in.penalty * ib * gb.x, -in.penalty * ib * gb.y};
+  }
+}
+
 // The hand-computed configuration of tests 3 and 7: target b the right triangle (0,0),(1,0),
 // (0,1); contactor a with its edge 0 horizontal at height h from x = -1 to x = 2 (outward normal
 // -y), apex above; only that edge is flagged. Along y = h the target occupies 0 <= x <= 1 - h with
@@ -174,19 +186,27 @@ TEST_SUITE("contact_kernels") {
       const double i = hand_integral(h), c = 0.5 * (1.0 - h);
       // Force on a: -p n_c int phi dGamma = +p I y. Node 1 (x = 2) gets p int s phi dx with
       // s = (x + 1)/3, i.e. p I (c + 1)/3; node 0 the rest. Target node k gets -p int w_k phi dx:
-      // w0 = 1 - h - x -> -(1 - h - c) p I, w1 = x -> -c p I, w2 = h -> -h p I.
+      // w0 = 1 - h - x -> -(1 - h - c) p I, w1 = x -> -c p I, w2 = h -> -h p I. On top come the
+      // area terms (checked against the polygon integrals), which sum to zero on each triangle.
+      P2 ta[3], tb[3];
+      area_terms(in, ta, tb);
+      P2 fa[3], fb[3];
+      for (int k = 0; k < 3; ++k) {
+        fa[k] = sub(r.fa[k], ta[k]);
+        fb[k] = sub(r.fb[k], tb[k]);
+      }
       const double f = kP * i, tol = 1e-12 * f;
       CHECK(r.overlap);
       CHECK(std::fabs(r.normal_force - f) < tol);
-      CHECK(std::fabs(r.fa[0].y - f * (1.0 - (c + 1.0) / 3.0)) < tol);
-      CHECK(std::fabs(r.fa[1].y - f * (c + 1.0) / 3.0) < tol);
-      CHECK(r.fa[2].y == 0.0);
-      CHECK(std::fabs(r.fb[0].y + f * (1.0 - h - c)) < tol);
-      CHECK(std::fabs(r.fb[1].y + f * c) < tol);
-      CHECK(std::fabs(r.fb[2].y + f * h) < tol);
+      CHECK(std::fabs(fa[0].y - f * (1.0 - (c + 1.0) / 3.0)) < tol);
+      CHECK(std::fabs(fa[1].y - f * (c + 1.0) / 3.0) < tol);
+      CHECK(std::fabs(fa[2].y) < tol);
+      CHECK(std::fabs(fb[0].y + f * (1.0 - h - c)) < tol);
+      CHECK(std::fabs(fb[1].y + f * c) < tol);
+      CHECK(std::fabs(fb[2].y + f * h) < tol);
       for (int k = 0; k < 3; ++k) {
-        CHECK(r.fa[k].x == 0.0);
-        CHECK(std::fabs(r.fb[k].x) < tol);
+        CHECK(std::fabs(fa[k].x) < tol);
+        CHECK(std::fabs(fb[k].x) < tol);
       }
     }
   }
@@ -310,12 +330,12 @@ TEST_SUITE("contact_kernels") {
     CHECK(worst_t < 1e-5);
   }
 
-  TEST_CASE("deformation: -dE/dx_j = f_j - p (int_S phi_own dA) grad w_j (rel 1e-5)") {
-    // Moving one node is not a rigid motion: the nodal distribution then misses the term
-    // -p (int_S phi_a dA) grad w_j^a (derivation beside pair_energy). Assert the corrected
-    // identity; report the size of the missing term.
+  TEST_CASE("deformation: every nodal force is -dE/dx_j, moving one node at a time (rel 1e-5)") {
+    // Moving one node is not a rigid motion: the boundary integrals alone then miss
+    // -p (int_S phi_a dA) grad w_j^a (derivation beside add_area_terms). The kernel adds it, so
+    // the forces are the exact gradient of the pair energy; report the size of that term.
     Rng r{13};
-    double worst = 0, worst_raw = 0;
+    double worst = 0, worst_area = 0;
     int used = 0;
     for (int n = 0; n < 300; ++n) {
       const PairInput in = random_overlapping_pair(r);
@@ -323,8 +343,8 @@ TEST_SUITE("contact_kernels") {
       const double fm = max_force(res);
       if (fm < 1e-3 * kP) continue;
       ++used;
-      double ia = 0, ib = 0;
-      overlap_integrals(in.a, in.b, ia, ib);
+      P2 ta[3], tb[3];
+      area_terms(in, ta, tb);
       for (int side = 0; side < 2; ++side)
         for (int j = 0; j < 3; ++j)
           for (int d = 0; d < 2; ++d) {
@@ -336,19 +356,33 @@ TEST_SUITE("contact_kernels") {
             (d == 0 ? tm.p[j].x : tm.p[j].y) -= h;
             const double g = (pair_energy(ap, bp, kP) - pair_energy(am, bm, kP)) / (2 * h);
             const P2 f = side == 0 ? res.fa[j] : res.fb[j];
-            const P2 gw = barycentric_gradient(side == 0 ? in.a : in.b, j);
-            const double own = side == 0 ? ia : ib;
-            const double fj = d == 0 ? f.x : f.y;
-            const double corr = -kP * own * (d == 0 ? gw.x : gw.y);
-            worst = std::fmax(worst, std::fabs(fj + corr + g) / fm);
-            worst_raw = std::fmax(worst_raw, std::fabs(fj + g) / fm);
+            const P2 t = side == 0 ? ta[j] : tb[j];
+            worst = std::fmax(worst, std::fabs((d == 0 ? f.x : f.y) + g) / fm);
+            worst_area = std::fmax(worst_area, std::fabs(d == 0 ? t.x : t.y) / fm);
           }
     }
-    MESSAGE("pairs used " << used << ", worst corrected mismatch " << worst
-                          << ", worst uncorrected single-node mismatch |f_j + dE/dx_j|/max|f| = "
-                          << worst_raw);
+    MESSAGE("pairs used " << used << ", worst |f_j + dE/dx_j| / max|f| = " << worst
+                          << ", largest area term / max|f| = " << worst_area);
     CHECK(used > 100);
     CHECK(worst < 1e-5);
+  }
+
+  TEST_CASE("overlap integrals from the edges equal the polygon integrals, any flags (rel 1e-12)") {
+    Rng r{17};
+    double worst = 0;
+    for (int n = 0; n < 1000; ++n) {
+      PairInput in = random_overlapping_pair(r);
+      in.edges_a = static_cast<std::uint8_t>(n % 8);
+      in.edges_b = static_cast<std::uint8_t>((n / 8) % 8);
+      const PairResult res = pair_forces_frictionless(in);
+      double ia = 0, ib = 0;
+      overlap_integrals(in.a, in.b, ia, ib);
+      const double scale = 0.5 * (twice_area(in.a) + twice_area(in.b));
+      worst = std::fmax(worst, std::fmax(std::fabs(res.ia - ia), std::fabs(res.ib - ib)) / scale);
+      CHECK(res.overlap);
+    }
+    MESSAGE("worst |I_edges - I_polygon| / area = " << worst);
+    CHECK(worst < 1e-12);
   }
 
   TEST_CASE("symmetry: swapping a and b swaps the results (rel 1e-13)") {
@@ -423,11 +457,12 @@ TEST_SUITE("contact_kernels") {
       CHECK(st.slip[1] == 0.0);
       CHECK(st.slip[3] == 0.0);
       CHECK(r.dissipation == doctest::Approx(diss).epsilon(1e-12));
+      // The friction part: the total minus the frictionless (normal and area) force.
       CHECK(std::fabs(r.fa[0].x + r.fa[1].x + r.fa[2].x - ft) < 1e-12 * fn);
-      CHECK(std::fabs(r.fa[0].x - (1.0 - ss) * ft) < 1e-12 * fn);
-      CHECK(std::fabs(r.fa[1].x - ss * ft) < 1e-12 * fn);
+      CHECK(std::fabs(r.fa[0].x - r0.fa[0].x - (1.0 - ss) * ft) < 1e-12 * fn);
+      CHECK(std::fabs(r.fa[1].x - r0.fa[1].x - ss * ft) < 1e-12 * fn);
       for (int k = 0; k < 3; ++k) {
-        CHECK(std::fabs(r.fb[k].x + wt[k] * ft) < 1e-12 * fn);
+        CHECK(std::fabs(r.fb[k].x - r0.fb[k].x + wt[k] * ft) < 1e-12 * fn);
         CHECK(r.fa[k].y == r0.fa[k].y);  // the normal part is exactly the frictionless force
         CHECK(r.fb[k].y == r0.fb[k].y);
       }
@@ -456,14 +491,15 @@ TEST_SUITE("contact_kernels") {
       CHECK(rn.fa[k].y == r0.fa[k].y);
       CHECK(rn.fb[k].x == r0.fb[k].x);
       CHECK(rn.fb[k].y == r0.fb[k].y);
-      CHECK(r0.fa[k].x == 0.0);
     }
+    CHECK(std::fabs(r0.fa[0].x + r0.fa[1].x + r0.fa[2].x) < 1e-12 * fn);
     CHECK(rn.dissipation == 0.0);
   }
 
   TEST_CASE("degenerate configurations give finite forces and energies") {
     const Tri a{{{0, 0}, {1, 0}, {0, 1}}};
-    auto check = [](const Tri& x, const Tri& y, bool expect_zero, double energy = 0.0) {
+    auto check = [](const Tri& x, const Tri& y, bool expect_zero, double energy = 0.0,
+                    bool area_only = false) {
       PairInput in = make_input(x, y);
       in.mu = 0.3;
       in.tangential_penalty = kP;
@@ -480,14 +516,24 @@ TEST_SUITE("contact_kernels") {
       CHECK(finite(rf));
       CHECK(std::isfinite(e));
       for (double s : st.slip) CHECK(std::isfinite(s));
+      if (area_only) {  // only the area terms: -p (int_S phi dA) grad w_j, no boundary part
+        P2 ta[3], tb[3];
+        area_terms(in, ta, tb);
+        for (int k = 0; k < 3; ++k) {
+          CHECK(std::hypot(rf.fa[k].x - ta[k].x, rf.fa[k].y - ta[k].y) <= 1e-12 * kP);
+          CHECK(std::hypot(rf.fb[k].x - tb[k].x, rf.fb[k].y - tb[k].y) <= 1e-12 * kP);
+        }
+        CHECK(std::fabs(e - energy) <= 1e-12 * kP);
+      }
       if (expect_zero) {
         CHECK(max_force(r) <= 1e-12 * kP);
         CHECK(std::fabs(e - energy) <= 1e-12 * kP);
       }
       return r;
     };
-    // Identical triangles: every edge lies on the other's boundary, phi = 0 there: zero force.
-    check(a, a, true, kP / 3.0);  // E = 2 p A / 3
+    // Identical triangles: every edge lies on the other's boundary, phi = 0 there: no boundary
+    // force, only the area terms of int_S phi dA = A / 3 each.
+    check(a, a, false, kP / 3.0, true);  // E = 2 p A / 3
     // Shared edge, exactly touching from both sides.
     check(a, Tri{{{1, 0}, {1, 1}, {0, 1}}}, true);
     // Vertex of b on the midpoint of a's bottom edge, from below.
