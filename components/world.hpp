@@ -85,20 +85,39 @@ struct EnergyState {
   }
 };
 
-// The first failure a guard saw in a step (lowest index wins, so it does not depend on threads).
+// What the guards saw. Non-finite state and inverted triangles are noted every step by
+// integration and internal_force (lowest index wins, so it does not depend on threads); the
+// guards system (systems/guards) notes, on its cadence, a node above the speed cap and a
+// contact penetration above its cap, and keeps the worst values of the run for the report.
 struct GuardState {
   enum class Kind : std::uint8_t { None, NonFinite, Inverted };
   std::atomic<std::int64_t> first_bad_node{std::numeric_limits<std::int64_t>::max()};
   std::atomic<std::int64_t> first_bad_element{std::numeric_limits<std::int64_t>::max()};
+  std::int64_t fast_node = -1;  // a node faster than run.max_speed
+  double fast_speed = 0;        // m/s
+  Step fast_step = -1;
+  std::array<std::int64_t, 2> deep_elements{-1, -1};  // a pair deeper than contact.max_penetration
+  double deep_ratio = 0;        // penetration over the smaller element's smallest altitude
+  double deep_depth = 0;        // m
+  Step deep_step = -1;
+  // Worst values seen by the guards system over the run (sampled on its cadence).
+  double max_speed_seen = 0;             // m/s
+  double worst_penetration = 0;          // ratio, as deep_ratio
+  double worst_penetration_depth = 0;    // m
+  Step worst_penetration_step = -1;
+  std::array<std::int64_t, 2> worst_penetration_elements{-1, -1};
   bool tripped() const {
     return first_bad_node.load() != std::numeric_limits<std::int64_t>::max() ||
-           first_bad_element.load() != std::numeric_limits<std::int64_t>::max();
+           first_bad_element.load() != std::numeric_limits<std::int64_t>::max() ||
+           fast_node >= 0 || deep_elements[0] >= 0;
   }
   void note_node(std::int64_t i) { lower(first_bad_node, i); }
   void note_element(std::int64_t e) { lower(first_bad_element, e); }
   void reset() {
     first_bad_node = std::numeric_limits<std::int64_t>::max();
     first_bad_element = std::numeric_limits<std::int64_t>::max();
+    fast_node = -1;
+    deep_elements = {-1, -1};
   }
 
  private:

@@ -60,7 +60,17 @@ void print_check(const Simulation& sim, bool json) {
       << b.safety() << ", \"from_scene\": " << (b.dt_from_scene ? "true" : "false")
       << ", \"limited_by\": \"" << b.limited_by << "\", \"limiting_element\": " << b.element << ", \"limiting_body\": \""
       << json_escape(b.body) << "\", \"limiting_material\": \"" << json_escape(b.material)
-      << "\", \"altitude\": " << b.altitude << ", \"wave_speed\": " << b.wave_speed << "},\n";
+      << "\", \"altitude\": " << b.altitude << ", \"wave_speed\": " << b.wave_speed
+      << ", \"limits\": [";
+    for (std::size_t k = 0; k < b.limits.size(); ++k) {
+      const DtLimit& l = b.limits[k];
+      o << (k ? ", " : "") << "{\"kind\": \"" << l.kind << "\", \"limit\": " << l.limit
+        << ", \"element\": " << l.element << ", \"body\": \"" << json_escape(l.body)
+        << "\", \"material\": \"" << json_escape(l.material) << "\", \"altitude\": " << l.altitude
+        << ", \"wave_speed\": " << l.wave_speed << ", \"damping_ratio\": " << l.damping_ratio
+        << ", \"penalty\": " << l.penalty << "}";
+    }
+    o << "]},\n";
     if (sim.fault().present) {
       const FaultSummary& f = sim.fault();
       o << "  \"fault\": {\"particles\": " << f.particles << ", \"large_particles\": "
@@ -104,11 +114,21 @@ void print_check(const Simulation& sim, bool json) {
   for (const auto& c : sim.choices())
     std::cout << "  " << (c.active ? "[in]  " : "[out] ") << c.name << ": " << c.reason << "\n";
   std::cout << "time step\n";
+  for (const DtLimit& l : b.limits) {
+    std::cout << "  " << (l.kind == "element" ? "element limit " : l.kind == "damping" ? "with damping  " : "contact limit ")
+              << l.limit << " s: element " << l.element << " of body '" << l.body << "' (";
+    if (l.kind == "contact")
+      std::cout << "materials '" << l.material << "', penalty " << l.penalty << " Pa, smallest altitude "
+                << l.altitude << " m: h sqrt(rho / p) / 3)\n";
+    else if (l.kind == "damping")
+      std::cout << "material '" << l.material << "', highest-mode damping ratio " << l.damping_ratio
+                << ": (h / c) (sqrt(1 + z^2) - z))\n";
+    else
+      std::cout << "material '" << l.material << "', smallest altitude " << l.altitude
+                << " m, P-wave speed " << l.wave_speed << " m/s: h / c)\n";
+  }
   std::cout << "  stable limit " << b.limit << " s (" << b.limited_by << "), set by element "
-            << b.element << " of body '"
-            << b.body << "' (material '" << b.material << "', smallest altitude " << b.altitude
-            << " m, P-wave speed " << b.wave_speed << " m/s, highest-mode damping ratio " << b.damping_ratio
-            << ")\n";
+            << b.element << " of body '" << b.body << "' (material '" << b.material << "')\n";
   std::cout << "  dt " << b.dt << " s = " << b.safety() << " x limit ("
             << (b.dt_from_scene ? "run.dt" : "run.dt_safety") << ")\n";
   std::cout << "  " << sim.planned_steps() << " steps to t = "
@@ -187,6 +207,14 @@ int run_main(int argc, char** argv) {
     const RunSummary s = sim.run(opt);
     spdlog::info("done: {} steps in {:.2f} s ({:.0f} steps/s), worst energy balance error {:.3g}",
                  s.steps, s.wall_seconds, s.steps_per_second, s.worst_balance_error);
+    const World& w = sim.world();
+    if (w.contact_laws.materials > 0) {
+      spdlog::info("contact: {} detections, worst penetration {:.3g} x element altitude",
+                   w.contact.detections, w.guard.worst_penetration);
+      if (w.contact.late_detections > 0)
+        spdlog::warn("{} late detections: contact pairs found already overlapping (missed "
+                     "contact); lower dt or raise contact.buffer", w.contact.late_detections);
+    }
     spdlog::info("results: {}", std::filesystem::absolute(opt.output_path).string());
     return kExitOk;
   } catch (const InputError& e) {

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -12,6 +13,7 @@
 #include "systems/contact_force/contact_force.hpp"
 #include "systems/contact_search/contact_search.hpp"
 #include "systems/energy/energy.hpp"
+#include "systems/guards/guards.hpp"
 #include "systems/integration/integration.hpp"
 #include "systems/internal_force/internal_force.hpp"
 #include "systems/loads/loads.hpp"
@@ -88,6 +90,24 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
   } else {
     choices_.push_back({"sensors", false, "no [[sensors]] in the scene"});
   }
+  // Guards: the contact penetration cap (with contact) and the speed cap (run.max_speed).
+  if (contact || spec.run.max_speed) {
+    GuardConfig g;
+    g.every = spec.run.guard_every;
+    g.max_speed = spec.run.max_speed.value_or(std::numeric_limits<double>::infinity());
+    g.max_penetration = spec.contact.max_penetration;
+    std::ostringstream why;
+    why << "every " << g.every << " steps:";
+    if (contact) why << " contact penetration above " << g.max_penetration << " x element altitude";
+    if (spec.run.max_speed) why << (contact ? "," : "") << " node speed above " << g.max_speed << " m/s";
+    systems_.push_back(std::make_unique<Guards>(w, g));
+    choices_.push_back({"guards", true, why.str()});
+  } else {
+    choices_.push_back({"guards", false, "no contact and no run.max_speed"});
+  }
+  if (spec.run.stop_on_balance_error && !spec.output.energy)
+    throw InputError(spec.path + ": run.stop_on_balance_error needs the energy balance: set "
+                     "output.energy = true");
   systems_.push_back(std::make_unique<Integration>(w, channels, spec.output.energy));
   choices_.push_back({"integration", true, "always"});
   for (const auto& st : built_.stages)
@@ -115,19 +135,41 @@ std::vector<std::string> Simulation::system_names() const {
 
 void Simulation::check_guards() const {
   const World& w = *built_.world;
-  if (!w.guard.tripped()) return;
+  const GuardState& g = w.guard;
+  const auto& limit = spec_.run.stop_on_balance_error;
+  const bool balance = limit && w.energy.sampled_step == w.clock.step && balance_error() > *limit;
+  if (!g.tripped() && !balance) return;
   std::ostringstream msg;
   msg << "step " << w.clock.step << " (t = " << w.clock.time() << " s): ";
-  const auto e = w.guard.first_bad_element.load();
+  auto element = [&](std::int64_t e) {
+    std::ostringstream o;
+    o << "element " << e << " of body '"
+      << w.bodies.name[w.elements.body[static_cast<std::size_t>(e)].index()] << "'";
+    return o.str();
+  };
+  const auto e = g.first_bad_element.load();
   if (e != std::numeric_limits<std::int64_t>::max()) {
-    const auto b = w.elements.body[static_cast<std::size_t>(e)].index();
-    msg << "element " << e << " of body '" << w.bodies.name[b]
-        << "' turned inside out (det F <= 0); the time step may be too large or the element "
-           "too distorted";
-  } else {
-    const auto n = static_cast<std::size_t>(w.guard.first_bad_node.load());
+    msg << element(e) << " turned inside out (det F <= 0); the time step may be too large or "
+        << "the element too distorted";
+  } else if (g.first_bad_node.load() != std::numeric_limits<std::int64_t>::max()) {
+    const auto n = static_cast<std::size_t>(g.first_bad_node.load());
     msg << "node " << n << " of body '" << w.bodies.name[w.nodes.body[n].index()]
         << "' has a non-finite position or velocity";
+  } else if (g.deep_elements[0] >= 0) {
+    msg << "contact between " << element(g.deep_elements[0]) << " and "
+        << element(g.deep_elements[1]) << ": penetration " << g.deep_depth << " m = "
+        << g.deep_ratio << " x the smaller element altitude, above contact.max_penetration = "
+        << spec_.contact.max_penetration
+        << "; the penalty may be too soft for the load, or the impact too fast";
+  } else if (g.fast_node >= 0) {
+    const auto n = static_cast<std::size_t>(g.fast_node);
+    msg << "node " << n << " of body '" << w.bodies.name[w.nodes.body[n].index()] << "' moves at "
+        << g.fast_speed << " m/s, above run.max_speed = " << *spec_.run.max_speed << " m/s";
+  } else {
+    const EnergyState& en = w.energy;
+    msg << "energy balance error " << balance_error() << " above run.stop_on_balance_error = "
+        << *limit << " (E = " << en.total() << " J/m against E0 + W - D = "
+        << en.initial_total + en.external_work - en.viscous - en.friction << " J/m)";
   }
   throw NumericalError(msg.str());
 }
@@ -372,6 +414,8 @@ RunSummary Simulation::run(const RunOptions& opt) {
     out->set_meta("worst_balance_error", sum.worst_balance_error);
     out->set_meta("contact_detections", static_cast<double>(w.contact.detections));
     out->set_meta("late_detections", static_cast<double>(w.contact.late_detections));
+    out->set_meta("worst_penetration", w.guard.worst_penetration);
+    out->set_meta("max_speed", w.guard.max_speed_seen);
     out->flush();
   }
   return sum;

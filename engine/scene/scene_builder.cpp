@@ -129,63 +129,85 @@ void build_contact(const SceneSpec& spec, World& w) {
 
 DtBudget compute_dt_budget(const World& w) {
   DtBudget b;
-  b.limit = std::numeric_limits<double>::infinity();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto limit_of = [&](const char* kind) {
+    DtLimit l;
+    l.kind = kind;
+    l.limit = inf;
+    return l;
+  };
+  DtLimit elem = limit_of("element"), damp = limit_of("damping"), cont = limit_of("contact");
+  bool damped = false;
   const auto& el = w.elements;
   const auto& p = w.nodes.reference;
+  auto tri = [&](std::size_t e) {
+    return cst::Tri{p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
+                    p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]};
+  };
+  auto take = [&](DtLimit& l, double dt, std::size_t e, const std::string& material, double h,
+                  double c, double zeta) {
+    if (!(dt < l.limit)) return;
+    l.limit = dt;
+    l.element = static_cast<std::int64_t>(e);
+    l.body = w.bodies.name[el.body[e].index()];
+    l.material = material;
+    l.altitude = h;
+    l.wave_speed = c;
+    l.damping_ratio = zeta;
+  };
   for (std::size_t e = 0; e < el.size(); ++e) {
     const Material& mat = w.materials[el.material[e]];
-    const cst::Tri r{p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
-                     p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]};
-    const double c = mat.p_wave_speed(w.plane);
-    const double zeta =
-        cst::highest_mode_damping(el.eta[e], mat.density, c, cst::min_altitude(r));
-    const double dt = cst::critical_step(r, c, zeta);
-    if (dt < b.limit) {
-      b.limit = dt;
-      b.element = static_cast<std::int64_t>(e);
-      b.body = w.bodies.name[el.body[e].index()];
-      b.material = mat.name;
-      b.altitude = cst::min_altitude(r);
-      b.wave_speed = c;
-      b.damping_ratio = zeta;
-      b.limited_by = "element";
-    }
+    const cst::Tri r = tri(e);
+    const double c = mat.p_wave_speed(w.plane), h = cst::min_altitude(r);
+    const double zeta = cst::highest_mode_damping(el.eta[e], mat.density, c, h);
+    take(elem, cst::critical_step(r, c, 0.0), e, mat.name, h, c, 0.0);
+    if (zeta > 0) damped = true;
+    take(damp, cst::critical_step(r, c, zeta), e, mat.name, h, c, zeta);
   }
   // Contact limit (PHYSICS.md section 4: "about h sqrt(rho / p)"). An edge of length L at depth
   // d in a target triangle of altitude h feels f = p L 3 d / h (phi = 3 d / h); on a lumped
   // boundary mass rho L h / 6, with the reduced mass of two such bodies, omega^2 = 36 p / (rho
   // h^2), so dt = 2 / omega = h sqrt(rho / p) / 3, with the largest penalty the material meets.
   const auto& laws = w.contact_laws;
-  if (laws.materials == 0) return b;
-  std::vector<double> pmax(w.materials.size(), 0.0);
-  std::vector<std::string> partner(w.materials.size());
-  for (std::size_t i = 0; i < w.bodies.size(); ++i)
-    for (std::size_t j = 0; j < w.bodies.size(); ++j) {
-      if (i == j) continue;
-      const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
-      const double pen = laws.penalty[laws.index(a, o)];
-      if (pen > pmax[a.index()]) pmax[a.index()] = pen, partner[a.index()] = w.materials[o].name;
-    }
-  for (const auto ei : contact_capable_elements(w)) {
-    const auto e = static_cast<std::size_t>(ei);
-    const Material& mat = w.materials[el.material[e]];
-    const double pen = pmax[el.material[e].index()];
-    if (!(pen > 0)) continue;
-    const cst::Tri r{p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
-                     p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]};
-    const double h = cst::min_altitude(r);
-    const double dt = h * std::sqrt(mat.density / pen) / 3.0;
-    if (dt < b.limit) {
-      b.limit = dt;
-      b.element = static_cast<std::int64_t>(e);
-      b.body = w.bodies.name[el.body[e].index()];
-      b.material = mat.name + "' against '" + partner[el.material[e].index()];
-      b.altitude = h;
-      b.wave_speed = std::sqrt(pen / mat.density);
-      b.damping_ratio = 0;
-      b.limited_by = "contact";
+  if (laws.materials > 0) {
+    std::vector<double> pmax(w.materials.size(), 0.0);
+    std::vector<std::string> partner(w.materials.size());
+    for (std::size_t i = 0; i < w.bodies.size(); ++i)
+      for (std::size_t j = 0; j < w.bodies.size(); ++j) {
+        if (i == j) continue;
+        const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
+        const double pen = laws.penalty[laws.index(a, o)];
+        if (pen > pmax[a.index()]) pmax[a.index()] = pen, partner[a.index()] = w.materials[o].name;
+      }
+    for (const auto ei : contact_capable_elements(w)) {
+      const auto e = static_cast<std::size_t>(ei);
+      const Material& mat = w.materials[el.material[e]];
+      const double pen = pmax[el.material[e].index()];
+      if (!(pen > 0)) continue;
+      const double h = cst::min_altitude(tri(e));
+      const double before = cont.limit;
+      take(cont, h * std::sqrt(mat.density / pen) / 3.0, e,
+           mat.name + "' against '" + partner[el.material[e].index()], h,
+           std::sqrt(pen / mat.density), 0.0);
+      if (cont.limit < before) cont.penalty = pen;
     }
   }
+  b.limits.push_back(elem);
+  if (damped) b.limits.push_back(damp);
+  if (cont.element >= 0) b.limits.push_back(cont);
+  const DtLimit* best = nullptr;
+  for (const auto& l : b.limits)
+    if (l.element >= 0 && (!best || l.limit < best->limit)) best = &l;
+  b.limit = inf;
+  if (!best) return b;
+  b.limit = best->limit;
+  b.element = best->element;
+  b.body = best->body;
+  b.material = best->material;
+  b.altitude = best->altitude;
+  b.wave_speed = best->wave_speed;
+  b.damping_ratio = best->damping_ratio;
+  b.limited_by = best->kind == "contact" ? "contact" : "element";
   return b;
 }
 

@@ -13,6 +13,20 @@
 
 namespace gouge {
 
+// One limit on the stable step: the smallest over the elements of one kind (PHYSICS.md
+// section 4).
+struct DtLimit {
+  std::string kind;          // "element" (P-wave, undamped), "damping" (the same lowered by the
+                             // viscous damping of the highest mode) or "contact" (penalty spring)
+  double limit = 0;          // s
+  std::int64_t element = -1; // the limiting element
+  std::string body, material;  // contact: the material pair as "a' against 'b"
+  double altitude = 0;       // m, its smallest altitude
+  double wave_speed = 0;     // m/s: P-wave speed (contact: sqrt(p / rho))
+  double damping_ratio = 0;  // of its highest mode
+  double penalty = 0;        // Pa (contact)
+};
+
 // The stable step and what limits it (PHYSICS.md section 4).
 struct DtBudget {
   double limit = 0;          // s, smallest element critical step
@@ -24,6 +38,7 @@ struct DtBudget {
   std::string limited_by;    // "element" (P-wave) or "contact" (penalty spring)
   double dt = 0;             // s, the step the run uses
   bool dt_from_scene = false;
+  std::vector<DtLimit> limits;  // each kind's smallest: element, damping (if any), contact (if any)
   double safety() const { return limit > 0 ? dt / limit : 0; }
 };
 

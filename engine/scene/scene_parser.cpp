@@ -3,7 +3,8 @@
 // (scenarios/README.md has the full description; * = required):
 //   [run]          dt (time > 0), dt_safety (0 < x <= 1, 0.5), end_time (time > 0) | steps
 //                  (int > 0) (exactly one*), allow_unstable_dt (false), threads (int >= 0, 0),
-//                  progress_interval (time >= 0, wall seconds, 2 s)
+//                  progress_interval (time >= 0, wall seconds, 2 s), stop_on_balance_error
+//                  (> 0, off), max_speed (velocity > 0, off), guard_every (int >= 1, 10)
 //   [model]        plane = "strain" | "stress" ("strain"), gravity = [gx, gy] (acceleration,
 //                  [0, 0]), gravity_ramp (time >= 0, 0)
 //   [output]       file (string, "": SCENE.h5), series_every (int >= 1, 1), snapshot_every
@@ -23,7 +24,8 @@
 //                  ramp (time >= 0, 0)
 //   [[probe]]      name* (unique), body*, point* = [x, y] (lengths)
 //   [contact]      penalty (pressure > 0, default law), friction (>= 0, 0), tangential_penalty
-//                  (pressure > 0, the penalty), buffer (length > 0, derived)
+//                  (pressure > 0, the penalty), buffer (length > 0, derived), max_penetration
+//                  (> 0, 0.5)
 //   [[contact_law]] materials* = ["a", "b"], penalty* (> 0), friction (>= 0, 0),
 //                  tangential_penalty (> 0, the penalty)
 //   [[interface]]  name* (unique), groups* = ["a", "b"] (body groups; force on b from a)
@@ -302,7 +304,7 @@ std::string body_ref(const Entry& e, const std::vector<BodySpec>& bodies) {
 
 void read_run(const Entry& e, RunSpec& run) {
   e.check_keys("[run]", {"dt", "dt_safety", "end_time", "steps", "allow_unstable_dt", "threads",
-                         "progress_interval"});
+                         "progress_interval", "stop_on_balance_error", "max_speed", "guard_every"});
   run.dt = e.quantity("dt", kTime);
   if (run.dt) e.check(*run.dt > 0, "dt", "must be > 0");
   run.dt_safety = e.quantity("dt_safety", kDimensionless, run.dt_safety);
@@ -325,6 +327,14 @@ void read_run(const Entry& e, RunSpec& run) {
   run.threads = static_cast<int>(threads);
   run.progress_interval = e.quantity("progress_interval", kTime, run.progress_interval);
   e.check(run.progress_interval >= 0, "progress_interval", "must be >= 0");
+  run.stop_on_balance_error = e.quantity("stop_on_balance_error", kDimensionless);
+  if (run.stop_on_balance_error)
+    e.check(*run.stop_on_balance_error > 0, "stop_on_balance_error",
+            "must be > 0 (a fraction of the largest energy term, e.g. 0.01)");
+  run.max_speed = e.quantity("max_speed", kVelocity);
+  if (run.max_speed) e.check(*run.max_speed > 0, "max_speed", "must be > 0");
+  run.guard_every = e.integer("guard_every").value_or(run.guard_every);
+  e.check(run.guard_every >= 1, "guard_every", "must be >= 1 (steps between guard checks)");
 }
 
 void read_model(const Entry& e, ModelSpec& model) {
@@ -493,7 +503,8 @@ ProbeSpec read_probe(Entry& e, const std::vector<BodySpec>& bodies,
 }
 
 void read_contact(const Entry& e, ContactSpec& c) {
-  e.check_keys("[contact]", {"penalty", "friction", "tangential_penalty", "buffer"});
+  e.check_keys("[contact]",
+               {"penalty", "friction", "tangential_penalty", "buffer", "max_penetration"});
   c.line = e.line();
   c.penalty = e.quantity("penalty", kPressure);
   if (c.penalty) e.check(*c.penalty > 0, "penalty", "must be > 0");
@@ -503,6 +514,9 @@ void read_contact(const Entry& e, ContactSpec& c) {
   if (c.tangential_penalty) e.check(*c.tangential_penalty > 0, "tangential_penalty", "must be > 0");
   c.buffer = e.quantity("buffer", kLength);
   if (c.buffer) e.check(*c.buffer > 0, "buffer", "must be > 0");
+  c.max_penetration = e.quantity("max_penetration", kDimensionless, c.max_penetration);
+  e.check(c.max_penetration > 0, "max_penetration",
+          "must be > 0 (a fraction of the smaller element altitude of a pair, e.g. 0.5)");
 }
 
 // A ["a", "b"] pair of names.

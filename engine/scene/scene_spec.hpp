@@ -20,6 +20,12 @@ struct RunSpec {
   bool allow_unstable_dt = false;
   int threads = 0;                     // 0: all cores
   double progress_interval = 2.0;      // wall seconds between progress lines
+  // Guards (PHYSICS.md section 8): stop with exit 3 when the energy balance error passes this
+  // (needs output.energy), or when a node is faster than max_speed (m/s). The guards system
+  // checks speeds and contact penetration every guard_every steps.
+  std::optional<double> stop_on_balance_error;
+  std::optional<double> max_speed;
+  std::int64_t guard_every = 10;
 };
 
 struct ModelSpec {
@@ -121,6 +127,9 @@ struct ContactSpec {
   double friction = 0;                          // default Coulomb coefficient
   std::optional<double> tangential_penalty;     // Pa, default: the normal penalty
   std::optional<double> buffer;                 // m, detection buffer (default: derived)
+  // Guard: stop when a pair's penetration exceeds this fraction of the smaller smallest
+  // altitude of its two triangles (reference configuration).
+  double max_penetration = 0.5;
   int line = 0;
 };
 

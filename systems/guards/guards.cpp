@@ -1,0 +1,120 @@
+// Guards: block-parallel scans of nodes and contact pairs on the guard cadence; per-block
+// results are combined in block order (lowest index wins ties), so what is reported does not
+// depend on the number of threads.
+#include "systems/guards/guards.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "systems/guards/guard_kernels.hpp"
+#include "systems/internal_force/internal_force_kernels.hpp"
+
+namespace gouge {
+
+namespace {
+constexpr std::size_t kPairBlock = 512;
+}
+
+Guards::Guards(World& world, const GuardConfig& config)
+    : world_(world), config_(config), contact_(world.contact_laws.materials > 0) {
+  if (config_.every < 1) config_.every = 1;
+  if (contact_) {
+    const auto& el = world_.elements;
+    const auto& p = world_.nodes.reference;
+    altitude_.resize(el.size());
+    for (std::size_t e = 0; e < el.size(); ++e)
+      altitude_[e] = cst::min_altitude({p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
+                                        p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]});
+  }
+}
+
+Access Guards::access() const {
+  Access a;
+  a.reads = {"node.position", "node.velocity", "element.reference"};
+  if (contact_) a.reads.push_back("contact.pairs");
+  a.writes = {"guard.state"};
+  return a;
+}
+
+void Guards::run(const StepContext& ctx) {
+  if (ctx.step % config_.every != 0) return;
+  check_speed(ctx.step);
+  if (contact_) check_penetration(ctx.step);
+}
+
+void Guards::check_speed(Step step) {
+  const auto& v = world_.nodes.velocity;
+  const std::size_t n = v.size();
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<std::pair<double, std::int64_t>> worst(blocks, {0.0, -1});
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+    auto& w = worst[b];
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+      const double s = std::hypot(v.x[i], v.y[i]);
+      if (s > w.first) w = {s, static_cast<std::int64_t>(i)};
+    }
+  });
+  std::pair<double, std::int64_t> top{0.0, -1};  // the fastest node, lowest index on ties
+  for (const auto& b : worst)
+    if (b.second >= 0 && b.first > top.first) top = b;
+  GuardState& g = world_.guard;
+  g.max_speed_seen = std::max(g.max_speed_seen, top.first);
+  if (top.second >= 0 && top.first > config_.max_speed && g.fast_node < 0) {
+    g.fast_node = top.second;
+    g.fast_speed = top.first;
+    g.fast_step = step;
+  }
+}
+
+void Guards::check_penetration(Step step) {
+  World& w = world_;
+  const auto& pairs = w.pairs;
+  const auto& el = w.elements;
+  const auto& x = w.nodes.position;
+  const std::size_t np = pairs.size();
+  const std::size_t blocks = (np + kPairBlock - 1) / kPairBlock;
+  block_worst_.assign(blocks, Worst{});
+  auto tri = [&](std::size_t e) {
+    contact::Tri t{};
+    for (int k = 0; k < 3; ++k) {
+      const auto i = el.node[k][e];
+      t.p[k] = {x.x[i], x.y[i]};
+    }
+    return t;
+  };
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+    Worst& best = block_worst_[b];
+    for (std::size_t p = b * kPairBlock; p < std::min(np, (b + 1) * kPairBlock); ++p) {
+      const auto ea = static_cast<std::size_t>(pairs.a[p]), eb = static_cast<std::size_t>(pairs.b[p]);
+      const contact::Tri ta = tri(ea), tb = tri(eb);
+      const double d = std::fmax(guard::penetration_depth(ta, el.boundary[ea], tb, el.boundary[eb]),
+                                 guard::penetration_depth(tb, el.boundary[eb], ta, el.boundary[ea]));
+      if (!(d > 0.0)) continue;
+      const double ratio = d / std::fmin(altitude_[ea], altitude_[eb]);
+      if (ratio > best.ratio) best = {ratio, d, static_cast<std::int64_t>(p)};
+    }
+  });
+  Worst top;  // the deepest pair, lowest index on ties
+  for (const Worst& b : block_worst_)
+    if (b.pair >= 0 && b.ratio > top.ratio) top = b;
+  if (top.pair < 0) return;
+  const auto p = static_cast<std::size_t>(top.pair);
+  const std::array<std::int64_t, 2> elements{pairs.a[p], pairs.b[p]};
+  GuardState& g = w.guard;
+  if (top.ratio > g.worst_penetration) {
+    g.worst_penetration = top.ratio;
+    g.worst_penetration_depth = top.depth;
+    g.worst_penetration_step = step;
+    g.worst_penetration_elements = elements;
+  }
+  if (top.ratio > config_.max_penetration && g.deep_elements[0] < 0) {
+    g.deep_elements = elements;
+    g.deep_ratio = top.ratio;
+    g.deep_depth = top.depth;
+    g.deep_step = step;
+  }
+}
+
+}  // namespace gouge

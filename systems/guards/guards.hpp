@@ -1,0 +1,47 @@
+// Guards: on a cadence, checks the state of step n against the scene's caps and records what it
+// found in World::guard (PHYSICS.md section 8): a node faster than run.max_speed, a contact
+// penetration deeper than contact.max_penetration times the smaller element's smallest
+// altitude. The simulation stops with NumericalError (exit 3) when a guard trips. It also keeps
+// the worst penetration and speed seen, for the end-of-run report. Non-finite state and
+// inverted triangles are caught every step by integration and internal_force.
+#pragma once
+#include <limits>
+#include <vector>
+
+#include "components/world.hpp"
+#include "systems/system.hpp"
+
+namespace gouge {
+
+struct GuardConfig {
+  Step every = 10;  // steps between checks (run.guard_every)
+  double max_speed = std::numeric_limits<double>::infinity();  // m/s (run.max_speed)
+  // Fraction of the smaller reference altitude of the two triangles of a pair
+  // (contact.max_penetration); infinity: penetration is still measured but never trips.
+  double max_penetration = 0.5;
+};
+
+class Guards final : public System {
+ public:
+  Guards(World& world, const GuardConfig& config);
+  std::string_view name() const override { return "guards"; }
+  Access access() const override;
+  void run(const StepContext& ctx) override;
+  const GuardConfig& config() const { return config_; }
+  bool checks_contact() const { return contact_; }
+
+ private:
+  void check_speed(Step step);
+  void check_penetration(Step step);
+  World& world_;
+  GuardConfig config_;
+  bool contact_;
+  std::vector<double> altitude_;  // smallest reference altitude per element, m
+  struct Worst {
+    double ratio = 0, depth = 0;
+    std::int64_t pair = -1;
+  };
+  std::vector<Worst> block_worst_;
+};
+
+}  // namespace gouge
