@@ -77,6 +77,7 @@ struct EnergyState {
                                // plus the tangential springs pt slip^2 / 2
   double friction = 0.0;       // dissipated by Coulomb friction
   double initial_total = std::numeric_limits<double>::quiet_NaN();
+  double work_start = 0.0;     // dt/2 F_0 . v_{-1/2}, the first sample's work correction (energy.cpp)
   Step sampled_step = -1;
   double total() const { return kinetic + strain + contact; }
   // E_now - (E_0 + W_ext - D), to be scaled by the caller.
@@ -100,16 +101,20 @@ struct GuardState {
   double deep_ratio = 0;        // penetration over the smaller element's smallest altitude
   double deep_depth = 0;        // m
   Step deep_step = -1;
+  std::int64_t stiff_element = -1;  // a triangle whose current stable step is below dt
+  double stiff_step = 0;            // s, that step
+  Step stiff_at = -1;
   // Worst values seen by the guards system over the run (sampled on its cadence).
   double max_speed_seen = 0;             // m/s
   double worst_penetration = 0;          // ratio, as deep_ratio
   double worst_penetration_depth = 0;    // m
   Step worst_penetration_step = -1;
   std::array<std::int64_t, 2> worst_penetration_elements{-1, -1};
+  double smallest_step_ratio = std::numeric_limits<double>::infinity();  // current step / dt
   bool tripped() const {
     return first_bad_node.load() != std::numeric_limits<std::int64_t>::max() ||
            first_bad_element.load() != std::numeric_limits<std::int64_t>::max() ||
-           fast_node >= 0 || deep_elements[0] >= 0;
+           fast_node >= 0 || deep_elements[0] >= 0 || stiff_element >= 0;
   }
   void note_node(std::int64_t i) { lower(first_bad_node, i); }
   void note_element(std::int64_t e) { lower(first_bad_element, e); }
@@ -118,6 +123,7 @@ struct GuardState {
     first_bad_element = std::numeric_limits<std::int64_t>::max();
     fast_node = -1;
     deep_elements = {-1, -1};
+    stiff_element = -1;
   }
 
  private:

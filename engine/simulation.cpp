@@ -90,20 +90,26 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
   } else {
     choices_.push_back({"sensors", false, "no [[sensors]] in the scene"});
   }
-  // Guards: the contact penetration cap (with contact) and the speed cap (run.max_speed).
-  if (contact || spec.run.max_speed) {
+  // Guards: the current stable step of each triangle, the contact penetration cap (with
+  // contact) and the speed cap (run.max_speed).
+  if (w.elements.size() > 0 || contact || spec.run.max_speed) {
     GuardConfig g;
     g.every = spec.run.guard_every;
     g.max_speed = spec.run.max_speed.value_or(std::numeric_limits<double>::infinity());
     g.max_penetration = spec.contact.max_penetration;
+    for (const DtLimit& l : built_.budget.limits)
+      if (l.kind != "contact") g.element_limit = std::min(g.element_limit, l.limit);
     std::ostringstream why;
     why << "every " << g.every << " steps:";
-    if (contact) why << " contact penetration above " << g.max_penetration << " x element altitude";
-    if (spec.run.max_speed) why << (contact ? "," : "") << " node speed above " << g.max_speed << " m/s";
+    if (w.elements.size() > 0) why << " a triangle's current stable step below dt,";
+    if (contact) why << " contact penetration above " << g.max_penetration << " x element altitude,";
+    if (spec.run.max_speed) why << " node speed above " << g.max_speed << " m/s,";
+    std::string reason = why.str();
+    reason.pop_back();
     systems_.push_back(std::make_unique<Guards>(w, g));
-    choices_.push_back({"guards", true, why.str()});
+    choices_.push_back({"guards", true, reason});
   } else {
-    choices_.push_back({"guards", false, "no contact and no run.max_speed"});
+    choices_.push_back({"guards", false, "no triangles, no contact and no run.max_speed"});
   }
   if (spec.run.stop_on_balance_error && !spec.output.energy)
     throw InputError(spec.path + ": run.stop_on_balance_error needs the energy balance: set "
@@ -114,6 +120,8 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
     if (st.settle && !spec.output.energy)
       throw InputError(spec.path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
                        "' ends when settled, which needs the kinetic energy: set output.energy = true");
+  for (std::size_t e = 0; e < w.elements.size(); ++e)
+    energy_floor_ += 1e-12 * (w.elements.lambda[e] + 2.0 * w.elements.mu[e]) * w.elements.area0[e];
   std::vector<System*> raw;
   for (auto& s : systems_) raw.push_back(s.get());
   graph_ = std::make_unique<StepGraph>(raw);
@@ -155,6 +163,19 @@ void Simulation::check_guards() const {
     const auto n = static_cast<std::size_t>(g.first_bad_node.load());
     msg << "node " << n << " of body '" << w.bodies.name[w.nodes.body[n].index()]
         << "' has a non-finite position or velocity";
+  } else if (g.stiff_element >= 0) {
+    const auto se = static_cast<std::size_t>(g.stiff_element);
+    const auto& el = w.elements;
+    double area = 0;
+    {
+      const auto& p = w.nodes.position;
+      const auto i0 = el.node[0][se], i1 = el.node[1][se], i2 = el.node[2][se];
+      area = 0.5 * ((p.x[i1] - p.x[i0]) * (p.y[i2] - p.y[i0]) - (p.x[i2] - p.x[i0]) * (p.y[i1] - p.y[i0]));
+    }
+    msg << element(g.stiff_element) << ": its stable step in its current shape (area ratio J = "
+        << area / el.area0[se] << ") is " << g.stiff_step << " s, below dt = " << w.clock.dt
+        << " s; the run would go unstable there (the budget holds for the undeformed mesh: a "
+        << "strongly compressed triangle needs a smaller run.dt_safety)";
   } else if (g.deep_elements[0] >= 0) {
     msg << "contact between " << element(g.deep_elements[0]) << " and "
         << element(g.deep_elements[1]) << ": penetration " << g.deep_depth << " m = "
@@ -208,7 +229,7 @@ double Simulation::fault_thickness() const {
 double Simulation::balance_error() const {
   const EnergyState& e = built_.world->energy;
   if (std::isnan(e.initial_total)) return 0.0;
-  energy_scale_ = std::max({energy_scale_, std::abs(e.kinetic), std::abs(e.strain),
+  energy_scale_ = std::max({energy_scale_, energy_floor_, std::abs(e.kinetic), std::abs(e.strain),
                             std::abs(e.contact), std::abs(e.external_work), std::abs(e.viscous),
                             std::abs(e.friction), std::abs(e.initial_total)});
   return energy_scale_ > 0 ? std::abs(e.balance_residual()) / energy_scale_ : 0.0;

@@ -65,7 +65,9 @@ class Simulation {
   void reset_timers() { graph_->reset_timers(); }
 
   // Energy balance error |E - (E0 + W - D)| / scale, scale the largest energy term seen so
-  // far (the time series records this running value).
+  // far (the time series records this running value), but at least 1e-12 of the mesh's
+  // stiffness energy sum (lambda + 2 mu) A0 (the strain energy at a strain of about 1e-6), so
+  // that the round-off energies of a body at rest do not read as a large relative error.
   double balance_error() const;
   // Gouge thickness: mean distance between the upper and lower tooth-centre sensor rows, m.
   double fault_thickness() const;
@@ -83,6 +85,7 @@ class Simulation {
   Sensors* sensors_ = nullptr;
   std::unique_ptr<StepGraph> graph_;
   mutable double energy_scale_ = 0;
+  double energy_floor_ = 0;  // J/m, see balance_error()
 };
 
 }  // namespace gouge

@@ -32,8 +32,10 @@ void Energy::run(const StepContext& ctx) {
   std::vector<const Vec2Column*> cols;
   for (auto c : channels_) cols.push_back(&w.nodes.channel(c));
   const bool has_work = !w.nodes.work.empty();
-  const auto sums = block_sum<2>(w.nodes.size(), [&](std::size_t b, std::size_t e) {
-    double ke = 0.0, work = 0.0;
+  const auto& ext = w.nodes.channel(ForceChannel::External);
+  const bool has_ext = has_work && ext.allocated();
+  const auto sums = block_sum<3>(w.nodes.size(), [&](std::size_t b, std::size_t e) {
+    double ke = 0.0, work = 0.0, fv = 0.0;
     for (std::size_t i = b; i < e; ++i) {
       double fx = 0.0, fy = 0.0;
       for (const auto* col : cols) {
@@ -47,11 +49,13 @@ void Energy::run(const StepContext& ctx) {
       const double vy1 = v.y[i] + dt * fy * im[i];
       ke += 0.5 * m[i] * (v.x[i] * vx1 + v.y[i] * vy1);
       if (has_work) work += w.nodes.work[i];
+      if (has_ext) fv += ext.x[i] * v.x[i] + ext.y[i] * v.y[i];
     }
-    return std::array<double, 2>{ke, work};
+    return std::array<double, 3>{ke, work, fv};
   });
-  double ke = sums[0];
-  // Prescribed components: v_{n+1/2} is the prescribed velocity at t_n + dt/2.
+  double ke = sums[0], fv = sums[2];
+  // Prescribed components: v_{n+1/2} is the prescribed velocity at t_n + dt/2; the reaction
+  // R = m (v_{n+1/2} - v_{n-1/2}) / dt - f does work on them.
   const auto& c = w.constraints;
   for (std::size_t k = 0; k < c.size(); ++k) {
     const auto i = static_cast<std::size_t>(c.node[k]);
@@ -61,7 +65,16 @@ void Energy::run(const StepContext& ctx) {
     const double vfree = vold + dt * f * im[i];
     const double req = c.velocity(k, ctx.time + 0.5 * dt);
     ke += 0.5 * m[i] * vold * (req - vfree);
+    if (has_work && im[i] > 0.0) fv += (m[i] * (req - vold) / dt - f) * vold;
   }
+  // The work consistent with that kinetic energy: KE_{n+1} - KE_n = (f_n + f_{n+1}) / 2 .
+  // (x_{n+1} - x_n), so W_n = sum_{k<n} dt (F_k + F_{k+1}) / 2 . v_{k+1/2} for the external and
+  // reaction forces F. Integration accumulates sum_{k<n} dt F_k . (v_{k-1/2} + v_{k+1/2}) / 2
+  // (node.work); summation by parts makes the two differ by dt/2 (F_n . v_{n-1/2} - F_0 .
+  // v_{-1/2}), a term of order omega dt relative to the work (3 % of it for a suddenly loaded
+  // block at 120 steps per period) that is added here.
+  const double edge = 0.5 * dt * fv;
+  if (std::isnan(w.energy.initial_total)) w.energy.work_start = edge;
   double viscous = 0.0;
   if (!w.elements.dissipated.empty()) {
     const auto& d = w.elements.dissipated;
@@ -74,7 +87,7 @@ void Energy::run(const StepContext& ctx) {
   auto& en = w.energy;
   en.kinetic = ke;
   en.strain = total_strain_energy(w);
-  en.external_work = sums[1];
+  en.external_work = sums[1] + edge - en.work_start;
   en.viscous = viscous;
   en.contact = w.pairs.size() > 0 ? total_contact_energy(w) : 0.0;
   en.friction = w.contact.friction_dissipated;

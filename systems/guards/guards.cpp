@@ -20,6 +20,7 @@ constexpr std::size_t kPairBlock = 512;
 Guards::Guards(World& world, const GuardConfig& config)
     : world_(world), config_(config), contact_(world.contact_laws.materials > 0) {
   if (config_.every < 1) config_.every = 1;
+  if (world_.elements.size() == 0) config_.element_step = false;
   if (contact_) {
     const auto& el = world_.elements;
     const auto& p = world_.nodes.reference;
@@ -42,6 +43,38 @@ void Guards::run(const StepContext& ctx) {
   if (ctx.step % config_.every != 0) return;
   check_speed(ctx.step);
   if (contact_) check_penetration(ctx.step);
+  if (config_.element_step) check_element_step(ctx.step, ctx.dt);
+}
+
+void Guards::check_element_step(Step step, double dt) {
+  const auto& el = world_.elements;
+  const auto& x = world_.nodes.position;
+  const std::size_t n = el.size();
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  block_step_.assign(blocks, {std::numeric_limits<double>::infinity(), -1});
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+    auto& best = block_step_[b];
+    for (std::size_t e = b * kBlock; e < std::min(n, (b + 1) * kBlock); ++e) {
+      const auto i0 = el.node[0][e], i1 = el.node[1][e], i2 = el.node[2][e];
+      const cst::Tri t{x.x[i0], x.y[i0], x.x[i1], x.y[i1], x.x[i2], x.y[i2]};
+      const cst::Inv2 r{el.inv_f0_a[e], el.inv_f0_b[e], el.inv_f0_c[e], el.inv_f0_d[e]};
+      const double density = world_.materials[el.material[e]].density;
+      const double s = cst::current_critical_step(t, r, el.mu[e], el.lambda[e], el.eta[e], density);
+      if (s > 0.0 && s < best.first) best = {s, static_cast<std::int64_t>(e)};
+    }
+  });
+  std::pair<double, std::int64_t> top{std::numeric_limits<double>::infinity(), -1};
+  for (const auto& b : block_step_)
+    if (b.second >= 0 && b.first < top.first) top = b;  // lowest index on ties
+  GuardState& g = world_.guard;
+  if (top.second < 0) return;
+  g.smallest_step_ratio = std::min(g.smallest_step_ratio, top.first / dt);
+  // 1 % below, so that a step equal to the limit does not trip on round-off.
+  if (top.first < 0.99 * std::min(dt, config_.element_limit) && g.stiff_element < 0) {
+    g.stiff_element = top.second;
+    g.stiff_step = top.first;
+    g.stiff_at = step;
+  }
 }
 
 void Guards::check_speed(Step step) {

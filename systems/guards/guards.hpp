@@ -1,7 +1,9 @@
 // Guards: on a cadence, checks the state of step n against the scene's caps and records what it
 // found in World::guard (PHYSICS.md section 8): a node faster than run.max_speed, a contact
 // penetration deeper than contact.max_penetration times the smaller element's smallest
-// altitude. The simulation stops with NumericalError (exit 3) when a guard trips. It also keeps
+// altitude, a triangle so deformed that its current stable step is below dt (the budget was
+// set on the undeformed mesh; a flattened triangle's altitude shrinks and the run would go
+// unstable there). The simulation stops with NumericalError (exit 3) when a guard trips. It also keeps
 // the worst penetration and speed seen, for the end-of-run report. Non-finite state and
 // inverted triangles are caught every step by integration and internal_force.
 #pragma once
@@ -19,6 +21,11 @@ struct GuardConfig {
   // Fraction of the smaller reference altitude of the two triangles of a pair
   // (contact.max_penetration); infinity: penetration is still measured but never trips.
   double max_penetration = 0.5;
+  bool element_step = true;  // check each triangle's current stable step against dt
+  // s: the budget's smallest element step on the undeformed mesh. A triangle trips the check
+  // when its current step falls 1 % below min(dt, element_limit): with run.allow_unstable_dt and
+  // dt above the limit, only a step that deformation made smaller than the start's trips.
+  double element_limit = std::numeric_limits<double>::infinity();
 };
 
 class Guards final : public System {
@@ -33,6 +40,7 @@ class Guards final : public System {
  private:
   void check_speed(Step step);
   void check_penetration(Step step);
+  void check_element_step(Step step, double dt);
   World& world_;
   GuardConfig config_;
   bool contact_;
@@ -42,6 +50,7 @@ class Guards final : public System {
     std::int64_t pair = -1;
   };
   std::vector<Worst> block_worst_;
+  std::vector<std::pair<double, std::int64_t>> block_step_;  // smallest step / dt per block
 };
 
 }  // namespace gouge

@@ -79,11 +79,18 @@ inline NodalForces nodal_forces(const Tri& x, const Stress& s) {
 }
 
 // Strain energy per reference area of the law above (it is hyperelastic):
-// W = mu/2 (tr B - 2) - mu ln J + lambda/4 (J^2 - 1 - 2 ln J).
+// W = mu/2 (tr B - 2) - mu ln J + lambda/4 (J^2 - 1 - 2 ln J), evaluated without cancellation:
+// tr B - 2 J = (F11 - F22)^2 + (F12 + F21)^2 in 2D, so with d = J - 1 and
+// q = d - ln(1 + d) (>= 0, about d^2 / 2)
+// W = mu/2 ((F11 - F22)^2 + (F12 + F21)^2) + mu q + lambda/4 (d^2 + 2 q).
+// The naive form loses mu eps per unit area to round-off (1e-11 J/m for a steel disc at rest,
+// which made the relative balance error of a body at rest meaningless); this one is exactly
+// zero for any rigid rotation.
 inline double strain_energy_density(const Gradient& g, double mu, double lambda) {
-  const double trb = g.f11 * g.f11 + g.f12 * g.f12 + g.f21 * g.f21 + g.f22 * g.f22;
-  const double lnj = std::log(g.j);
-  return 0.5 * mu * (trb - 2.0) - mu * lnj + 0.25 * lambda * (g.j * g.j - 1.0 - 2.0 * lnj);
+  const double a = g.f11 - g.f22, b = g.f12 + g.f21;
+  const double d = (g.f11 * g.f22 - 1.0) - g.f12 * g.f21;
+  const double q = d - std::log1p(d);
+  return 0.5 * mu * (a * a + b * b) + mu * q + 0.25 * lambda * (d * d + 2.0 * q);
 }
 
 // Viscous stress power per current area: eta D:D.
@@ -112,6 +119,28 @@ inline double highest_mode_damping(double eta, double density, double p_wave_spe
 // Nonlinear Finite Elements, 2000, sec. 6.2): dt = (h / c) (sqrt(1 + zeta^2) - zeta).
 inline double critical_step(const Tri& r, double p_wave_speed, double zeta) {
   return (min_altitude(r) / p_wave_speed) * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+// Critical step of a deformed triangle, s: its current smallest altitude over the P-wave speed
+// of the law at its current state, lowered by damping like critical_step. For a stretch
+// increment de along a principal direction of B, the stress above changes by
+// (lambda/2)(J + 1/J) de (volumetric part, dJ = J de) plus (mu/J)(b + 1) de (deviatoric part,
+// b the eigenvalue of B, at most its largest), and the current density is rho0 / J, so
+// c^2 = ((lambda/2)(J^2 + 1) + mu (b_max + 1)) / rho0 (= (lambda + 2 mu) / rho0 undeformed).
+// A flattened triangle keeps roughly this speed but its altitude shrinks, and so does its
+// stable step. Returns 0 for an inverted triangle.
+inline double current_critical_step(const Tri& x, const Inv2& r, double mu, double lambda,
+                                    double eta, double density) {
+  const Gradient g = deformation_gradient(x, r);
+  if (!(g.j > 0.0)) return 0.0;
+  const double b11 = g.f11 * g.f11 + g.f12 * g.f12;
+  const double b22 = g.f21 * g.f21 + g.f22 * g.f22;
+  const double b12 = g.f11 * g.f21 + g.f12 * g.f22;
+  const double bmax = 0.5 * (b11 + b22) + std::sqrt(0.25 * (b11 - b22) * (b11 - b22) + b12 * b12);
+  const double c = std::sqrt((0.5 * lambda * (g.j * g.j + 1.0) + mu * (bmax + 1.0)) / density);
+  const double h = min_altitude(x);
+  const double zeta = eta * g.j / (density * c * h);  // current density rho0 / J
+  return (h / c) * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 
 }  // namespace gouge::cst
