@@ -103,6 +103,7 @@ struct GuardState {
   Step deep_step = -1;
   std::int64_t stiff_element = -1;  // a triangle whose current stable step is below dt
   double stiff_step = 0;            // s, that step
+  bool stiff_contact = false;       // the step is its contact step (as a target), not its own
   Step stiff_at = -1;
   // Worst values seen by the guards system over the run (sampled on its cadence).
   double max_speed_seen = 0;             // m/s
@@ -110,7 +111,9 @@ struct GuardState {
   double worst_penetration_depth = 0;    // m
   Step worst_penetration_step = -1;
   std::array<std::int64_t, 2> worst_penetration_elements{-1, -1};
-  double smallest_step_ratio = std::numeric_limits<double>::infinity();  // current step / dt
+  // Smallest ratio of a triangle's current stable step (own or contact) to the threshold it
+  // is checked against; below 1 trips.
+  double smallest_step_ratio = std::numeric_limits<double>::infinity();
   bool tripped() const {
     return first_bad_node.load() != std::numeric_limits<std::int64_t>::max() ||
            first_bad_element.load() != std::numeric_limits<std::int64_t>::max() ||

@@ -99,6 +99,7 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
     g.max_penetration = spec.contact.max_penetration;
     for (const DtLimit& l : built_.budget.limits)
       if (l.kind != "contact") g.element_limit = std::min(g.element_limit, l.limit);
+      else g.contact_limit = l.limit;
     std::ostringstream why;
     why << "every " << g.every << " steps:";
     if (w.elements.size() > 0) why << " a triangle's current stable step below dt,";
@@ -172,8 +173,9 @@ void Simulation::check_guards() const {
       const auto i0 = el.node[0][se], i1 = el.node[1][se], i2 = el.node[2][se];
       area = 0.5 * ((p.x[i1] - p.x[i0]) * (p.y[i2] - p.y[i0]) - (p.x[i2] - p.x[i0]) * (p.y[i1] - p.y[i0]));
     }
-    msg << element(g.stiff_element) << ": its stable step in its current shape (area ratio J = "
-        << area / el.area0[se] << ") is " << g.stiff_step << " s, below dt = " << w.clock.dt
+    msg << element(g.stiff_element) << ": its " << (g.stiff_contact ? "contact " : "")
+        << "stable step in its current shape (area ratio J = " << area / el.area0[se] << ") is "
+        << g.stiff_step << " s, below dt = " << w.clock.dt
         << " s; the run would go unstable there (the budget holds for the undeformed mesh: a "
         << "strongly compressed triangle needs a smaller run.dt_safety)";
   } else if (g.deep_elements[0] >= 0) {

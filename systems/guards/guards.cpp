@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "systems/contact_search/contact_search.hpp"
 #include "systems/guards/guard_kernels.hpp"
 #include "systems/internal_force/internal_force_kernels.hpp"
 
@@ -21,6 +22,23 @@ Guards::Guards(World& world, const GuardConfig& config)
     : world_(world), config_(config), contact_(world.contact_laws.materials > 0) {
   if (config_.every < 1) config_.every = 1;
   if (world_.elements.size() == 0) config_.element_step = false;
+  if (contact_ && config_.element_step) {
+    // The largest penalty each material meets across bodies, as in the dt budget.
+    const auto& w = world_;
+    const auto& laws = w.contact_laws;
+    std::vector<double> pmax(w.materials.size(), 0.0);
+    for (std::size_t i = 0; i < w.bodies.size(); ++i)
+      for (std::size_t j = 0; j < w.bodies.size(); ++j)
+        if (i != j) {
+          const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
+          const double pen = laws.penalty[laws.index(a, o)];
+          if (pen > pmax[a.index()]) pmax[a.index()] = pen;
+        }
+    penalty_.assign(w.elements.size(), 0.0);
+    for (const auto e : contact_capable_elements(w))
+      penalty_[static_cast<std::size_t>(e)] =
+          pmax[w.elements.material[static_cast<std::size_t>(e)].index()];
+  }
   if (contact_) {
     const auto& el = world_.elements;
     const auto& p = world_.nodes.reference;
@@ -51,28 +69,45 @@ void Guards::check_element_step(Step step, double dt) {
   const auto& x = world_.nodes.position;
   const std::size_t n = el.size();
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  block_step_.assign(blocks, {std::numeric_limits<double>::infinity(), -1});
+  // Per block: the smallest ratio of a triangle's current step to its threshold (1 % below
+  // min(dt, the budget's element limit); for contact 2/3 of min(dt, the contact limit)), the
+  // step and the element; kind 1 = contact.
+  struct Low {
+    double ratio = std::numeric_limits<double>::infinity(), step = 0;
+    std::int64_t element = -1;
+    int kind = 0;
+  };
+  std::vector<Low> low(blocks);
+  const double te = 0.99 * std::min(dt, config_.element_limit);
+  // The contact limit h sqrt(rho / p) / 3 was measured 1.5 to 6 x below the step where contact
+  // goes unstable (tests/stability/README.md), so a contact step trips at 2/3 of dt.
+  const double tc = (2.0 / 3.0) * std::min(dt, config_.contact_limit);
+  const bool with_contact = !penalty_.empty();
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
-    auto& best = block_step_[b];
+    Low& best = low[b];
     for (std::size_t e = b * kBlock; e < std::min(n, (b + 1) * kBlock); ++e) {
       const auto i0 = el.node[0][e], i1 = el.node[1][e], i2 = el.node[2][e];
       const cst::Tri t{x.x[i0], x.y[i0], x.x[i1], x.y[i1], x.x[i2], x.y[i2]};
       const cst::Inv2 r{el.inv_f0_a[e], el.inv_f0_b[e], el.inv_f0_c[e], el.inv_f0_d[e]};
       const double density = world_.materials[el.material[e]].density;
       const double s = cst::current_critical_step(t, r, el.mu[e], el.lambda[e], el.eta[e], density);
-      if (s > 0.0 && s < best.first) best = {s, static_cast<std::int64_t>(e)};
+      if (s > 0.0 && s / te < best.ratio) best = {s / te, s, static_cast<std::int64_t>(e), 0};
+      if (with_contact && penalty_[e] > 0.0) {
+        const double sc = cst::current_contact_step(t, r, density, penalty_[e]);
+        if (sc > 0.0 && sc / tc < best.ratio) best = {sc / tc, sc, static_cast<std::int64_t>(e), 1};
+      }
     }
   });
-  std::pair<double, std::int64_t> top{std::numeric_limits<double>::infinity(), -1};
-  for (const auto& b : block_step_)
-    if (b.second >= 0 && b.first < top.first) top = b;  // lowest index on ties
+  Low top;
+  for (const Low& b : low)
+    if (b.element >= 0 && b.ratio < top.ratio) top = b;  // lowest index on ties
   GuardState& g = world_.guard;
-  if (top.second < 0) return;
-  g.smallest_step_ratio = std::min(g.smallest_step_ratio, top.first / dt);
-  // 1 % below, so that a step equal to the limit does not trip on round-off.
-  if (top.first < 0.99 * std::min(dt, config_.element_limit) && g.stiff_element < 0) {
-    g.stiff_element = top.second;
-    g.stiff_step = top.first;
+  if (top.element < 0) return;
+  g.smallest_step_ratio = std::min(g.smallest_step_ratio, top.ratio);
+  if (top.ratio < 1.0 && g.stiff_element < 0) {
+    g.stiff_element = top.element;
+    g.stiff_step = top.step;
+    g.stiff_contact = top.kind == 1;
     g.stiff_at = step;
   }
 }

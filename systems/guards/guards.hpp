@@ -26,6 +26,10 @@ struct GuardConfig {
   // when its current step falls 1 % below min(dt, element_limit): with run.allow_unstable_dt and
   // dt above the limit, only a step that deformation made smaller than the start's trips.
   double element_limit = std::numeric_limits<double>::infinity();
+  // s: the budget's contact limit; a contact-capable triangle also trips when its current
+  // contact step (cst::current_contact_step, with the largest penalty its material meets)
+  // falls below 2/3 of min(dt, contact_limit) (that limit is conservative by 1.5 x or more).
+  double contact_limit = std::numeric_limits<double>::infinity();
 };
 
 class Guards final : public System {
@@ -45,6 +49,7 @@ class Guards final : public System {
   GuardConfig config_;
   bool contact_;
   std::vector<double> altitude_;  // smallest reference altitude per element, m
+  std::vector<double> penalty_;   // largest penalty per contact-capable element, Pa (else 0)
   struct Worst {
     double ratio = 0, depth = 0;
     std::int64_t pair = -1;

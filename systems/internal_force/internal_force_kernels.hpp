@@ -143,4 +143,14 @@ inline double current_critical_step(const Tri& x, const Inv2& r, double mu, doub
   return (h / c) * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 
+// Contact limit of a deformed triangle as a target, s: the budget's h sqrt(rho / p) / 3
+// (scene_builder.cpp) with its current smallest altitude and current density rho0 / J. A
+// triangle flattened to area ratio J keeps its length and loses altitude, so this falls
+// roughly as sqrt(J). Returns 0 for an inverted triangle.
+inline double current_contact_step(const Tri& x, const Inv2& r, double density, double penalty) {
+  const Gradient g = deformation_gradient(x, r);
+  if (!(g.j > 0.0)) return 0.0;
+  return min_altitude(x) * std::sqrt(density / (g.j * penalty)) / 3.0;
+}
+
 }  // namespace gouge::cst

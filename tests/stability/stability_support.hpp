@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/errors.hpp"
 #include "tests/support.hpp"
 
 namespace gouge::test {

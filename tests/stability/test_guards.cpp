@@ -28,7 +28,7 @@ std::string message_of(Simulation& sim) {
 }  // namespace
 
 TEST_SUITE("stability") {
-  TEST_CASE("penetration depth: an edge at depth h below a boundary edge, corners (abs 1e-15)") {
+  TEST_CASE("penetration depth: an edge at depth h below one or two boundary edges (abs 1e-15)") {
     // Target: the right triangle (0,0), (1,0), (0,1); its edge 0 (y = 0) on the boundary.
     // Contactor: a triangle whose flagged edge 0 runs along y = h from x = 2 to x = -1 (its
     // outward normal +y, the body below), so that edge is inside the target for x in [0, 1-h].
@@ -100,7 +100,7 @@ TEST_SUITE("stability") {
     CHECK_THROWS_AS(test::load_sim(kHeadOn, {"run.guard_every=0"}), InputError);
   }
 
-  TEST_CASE("CLI: a tripped guard exits 3 after flushing, the failure and worst values in /meta") {
+  TEST_CASE("CLI: a tripped guard exits 3 after flushing the output and a finished run reports the worst penetration") {
     test::TempDir tmp("guard_cli");
     const auto out = tmp.path / "g.h5";
     const int rc = test::run_gouge(std::string("run '") + GOUGE_SOURCE_DIR + "/scenarios/" +
