@@ -81,9 +81,11 @@ struct EnergyState {
   double strain = 0.0;
   double external_work = 0.0;  // loads and prescribed motion
   double viscous = 0.0;        // dissipated by the eta D term
-  double contact = 0.0;        // penalty energy p * integral (phi_a + phi_b) over overlaps
+  double contact = 0.0;        // penalty energy: p * integral (phi_a + phi_b) over overlaps,
+                               // plus the tangential springs pt slip^2 / 2
   double friction = 0.0;       // dissipated by Coulomb friction
   double initial_total = std::numeric_limits<double>::quiet_NaN();
+  double work_start = 0.0;     // dt/2 F_0 . v_{-1/2}, the first sample's work correction (energy.cpp)
   Step sampled_step = -1;
   double total() const { return kinetic + strain + contact; }
   // E_now - (E_0 + W_ext - D), to be scaled by the caller.
@@ -92,20 +94,47 @@ struct EnergyState {
   }
 };
 
-// The first failure a guard saw in a step (lowest index wins, so it does not depend on threads).
+// What the guards saw. Non-finite state and inverted triangles are noted every step by
+// integration and internal_force (lowest index wins, so it does not depend on threads); the
+// guards system (systems/guards) notes, on its cadence, a node above the speed cap and a
+// contact penetration above its cap, and keeps the worst values of the run for the report.
 struct GuardState {
   enum class Kind : std::uint8_t { None, NonFinite, Inverted };
   std::atomic<std::int64_t> first_bad_node{std::numeric_limits<std::int64_t>::max()};
   std::atomic<std::int64_t> first_bad_element{std::numeric_limits<std::int64_t>::max()};
+  std::int64_t fast_node = -1;  // a node faster than run.max_speed
+  double fast_speed = 0;        // m/s
+  Step fast_step = -1;
+  std::array<std::int64_t, 2> deep_elements{-1, -1};  // a pair deeper than contact.max_penetration
+  double deep_ratio = 0;        // penetration over the smaller element's smallest altitude
+  double deep_depth = 0;        // m
+  Step deep_step = -1;
+  std::int64_t stiff_element = -1;  // a triangle whose current stable step is below dt
+  double stiff_step = 0;            // s, that step
+  bool stiff_contact = false;       // the step is its contact step (as a target), not its own
+  Step stiff_at = -1;
+  // Worst values seen by the guards system over the run (sampled on its cadence).
+  double max_speed_seen = 0;             // m/s
+  double worst_penetration = 0;          // ratio, as deep_ratio
+  double worst_penetration_depth = 0;    // m
+  Step worst_penetration_step = -1;
+  std::array<std::int64_t, 2> worst_penetration_elements{-1, -1};
+  // Smallest ratio of a triangle's current stable step (own or contact) to the threshold it
+  // is checked against; below 1 trips.
+  double smallest_step_ratio = std::numeric_limits<double>::infinity();
   bool tripped() const {
     return first_bad_node.load() != std::numeric_limits<std::int64_t>::max() ||
-           first_bad_element.load() != std::numeric_limits<std::int64_t>::max();
+           first_bad_element.load() != std::numeric_limits<std::int64_t>::max() ||
+           fast_node >= 0 || deep_elements[0] >= 0 || stiff_element >= 0;
   }
   void note_node(std::int64_t i) { lower(first_bad_node, i); }
   void note_element(std::int64_t e) { lower(first_bad_element, e); }
   void reset() {
     first_bad_node = std::numeric_limits<std::int64_t>::max();
     first_bad_element = std::numeric_limits<std::int64_t>::max();
+    fast_node = -1;
+    deep_elements = {-1, -1};
+    stiff_element = -1;
   }
 
  private:

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "engine/checkpoint/checkpoint.hpp"
@@ -16,6 +17,7 @@
 #include "systems/contact_force/contact_force.hpp"
 #include "systems/contact_search/contact_search.hpp"
 #include "systems/energy/energy.hpp"
+#include "systems/guards/guards.hpp"
 #include "systems/integration/integration.hpp"
 #include "systems/internal_force/internal_force.hpp"
 #include "systems/loads/loads.hpp"
@@ -64,6 +66,31 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
     sensors_ = s.get();
     systems_.push_back(std::move(s));
   }
+  // Guards: the current stable step of each triangle, the contact penetration cap (with
+  // contact) and the speed cap (run.max_speed).
+  if (w.elements.size() > 0 || plan.contact || spec.run.max_speed) {
+    GuardConfig g;
+    g.every = spec.run.guard_every;
+    g.max_speed = spec.run.max_speed.value_or(std::numeric_limits<double>::infinity());
+    g.max_penetration = spec.contact.max_penetration;
+    for (const DtLimit& l : built_.budget.limits)
+      if (l.kind != "contact") g.element_limit = std::min(g.element_limit, l.limit);
+      else g.contact_limit = l.limit;
+    std::ostringstream why;
+    why << "every " << g.every << " steps:";
+    if (w.elements.size() > 0) why << " a triangle's current stable step below dt,";
+    if (plan.contact) why << " contact penetration above " << g.max_penetration << " x element altitude,";
+    if (spec.run.max_speed) why << " node speed above " << g.max_speed << " m/s,";
+    std::string reason = why.str();
+    reason.pop_back();
+    systems_.push_back(std::make_unique<Guards>(w, g));
+    choices_.push_back({"guards", true, reason});
+  } else {
+    choices_.push_back({"guards", false, "no triangles, no contact and no run.max_speed"});
+  }
+  if (spec.run.stop_on_balance_error && !spec.output.energy)
+    throw InputError(spec.path + ": run.stop_on_balance_error needs the energy balance: set "
+                     "output.energy = true");
   if (plan.rigid) systems_.push_back(std::make_unique<RigidMotion>(w, spec.output.energy));
   if (plan.integration)
     systems_.push_back(std::make_unique<Integration>(w, channels, spec.output.energy));
@@ -71,6 +98,8 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
     if (st.settle && !spec.output.energy)
       throw InputError(spec.path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
                        "' ends when settled, which needs the kinetic energy: set output.energy = true");
+  for (std::size_t e = 0; e < w.elements.size(); ++e)
+    energy_floor_ += 1e-12 * (w.elements.lambda[e] + 2.0 * w.elements.mu[e]) * w.elements.area0[e];
   std::vector<System*> raw;
   for (auto& s : systems_) raw.push_back(s.get());
   graph_ = std::make_unique<StepGraph>(raw);
@@ -92,19 +121,55 @@ std::vector<std::string> Simulation::system_names() const {
 
 void Simulation::check_guards() const {
   const World& w = *built_.world;
-  if (!w.guard.tripped()) return;
+  const GuardState& g = w.guard;
+  const auto& limit = spec_.run.stop_on_balance_error;
+  const bool balance = limit && w.energy.sampled_step == w.clock.step && balance_error() > *limit;
+  if (!g.tripped() && !balance) return;
   std::ostringstream msg;
   msg << "step " << w.clock.step << " (t = " << w.clock.time() << " s): ";
-  const auto e = w.guard.first_bad_element.load();
+  auto element = [&](std::int64_t e) {
+    std::ostringstream o;
+    o << "element " << e << " of body '"
+      << w.bodies.name[w.elements.body[static_cast<std::size_t>(e)].index()] << "'";
+    return o.str();
+  };
+  const auto e = g.first_bad_element.load();
   if (e != std::numeric_limits<std::int64_t>::max()) {
-    const auto b = w.elements.body[static_cast<std::size_t>(e)].index();
-    msg << "element " << e << " of body '" << w.bodies.name[b]
-        << "' turned inside out (det F <= 0); the time step may be too large or the element "
-           "too distorted";
-  } else {
-    const auto n = static_cast<std::size_t>(w.guard.first_bad_node.load());
+    msg << element(e) << " turned inside out (det F <= 0); the time step may be too large or "
+        << "the element too distorted";
+  } else if (g.first_bad_node.load() != std::numeric_limits<std::int64_t>::max()) {
+    const auto n = static_cast<std::size_t>(g.first_bad_node.load());
     msg << "node " << n << " of body '" << w.bodies.name[w.nodes.body[n].index()]
         << "' has a non-finite position or velocity";
+  } else if (g.stiff_element >= 0) {
+    const auto se = static_cast<std::size_t>(g.stiff_element);
+    const auto& el = w.elements;
+    double area = 0;
+    {
+      const auto& p = w.nodes.position;
+      const auto i0 = el.node[0][se], i1 = el.node[1][se], i2 = el.node[2][se];
+      area = 0.5 * ((p.x[i1] - p.x[i0]) * (p.y[i2] - p.y[i0]) - (p.x[i2] - p.x[i0]) * (p.y[i1] - p.y[i0]));
+    }
+    msg << element(g.stiff_element) << ": its " << (g.stiff_contact ? "contact " : "")
+        << "stable step in its current shape (area ratio J = " << area / el.area0[se] << ") is "
+        << g.stiff_step << " s, below dt = " << w.clock.dt
+        << " s; the run would go unstable there (the budget holds for the undeformed mesh: a "
+        << "strongly compressed triangle needs a smaller run.dt_safety)";
+  } else if (g.deep_elements[0] >= 0) {
+    msg << "contact between " << element(g.deep_elements[0]) << " and "
+        << element(g.deep_elements[1]) << ": penetration " << g.deep_depth << " m = "
+        << g.deep_ratio << " x the smaller element altitude, above contact.max_penetration = "
+        << spec_.contact.max_penetration
+        << "; the penalty may be too soft for the load, or the impact too fast";
+  } else if (g.fast_node >= 0) {
+    const auto n = static_cast<std::size_t>(g.fast_node);
+    msg << "node " << n << " of body '" << w.bodies.name[w.nodes.body[n].index()] << "' moves at "
+        << g.fast_speed << " m/s, above run.max_speed = " << *spec_.run.max_speed << " m/s";
+  } else {
+    const EnergyState& en = w.energy;
+    msg << "energy balance error " << balance_error() << " above run.stop_on_balance_error = "
+        << *limit << " (E = " << en.total() << " J/m against E0 + W - D = "
+        << en.initial_total + en.external_work - en.viscous - en.friction << " J/m)";
   }
   throw NumericalError(msg.str());
 }
@@ -156,7 +221,7 @@ double Simulation::fault_thickness() const {
 double Simulation::balance_error() const {
   const EnergyState& e = built_.world->energy;
   if (std::isnan(e.initial_total)) return 0.0;
-  energy_scale_ = std::max({energy_scale_, std::abs(e.kinetic), std::abs(e.strain),
+  energy_scale_ = std::max({energy_scale_, energy_floor_, std::abs(e.kinetic), std::abs(e.strain),
                             std::abs(e.contact), std::abs(e.external_work), std::abs(e.viscous),
                             std::abs(e.friction), std::abs(e.initial_total)});
   return energy_scale_ > 0 ? std::abs(e.balance_residual()) / energy_scale_ : 0.0;
@@ -526,6 +591,8 @@ RunSummary Simulation::run(const RunOptions& opt) {
     out->set_meta("worst_balance_error", sum.worst_balance_error);
     out->set_meta("contact_detections", static_cast<double>(w.contact.detections));
     out->set_meta("late_detections", static_cast<double>(w.contact.late_detections));
+    out->set_meta("worst_penetration", w.guard.worst_penetration);
+    out->set_meta("max_speed", w.guard.max_speed_seen);
     out->flush();
   }
   return sum;

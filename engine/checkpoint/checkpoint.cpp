@@ -128,6 +128,7 @@ void visit_world_state(W& w, V& v) {
   v.scalar("energy/contact", e.contact);
   v.scalar("energy/friction", e.friction);
   v.scalar("energy/initial_total", e.initial_total);
+  v.scalar("energy/work_start", e.work_start);
   v.scalar("energy/sampled_step", e.sampled_step);
   auto& c = w.contact;
   v.scalar("contact/margin", c.margin);
@@ -159,6 +160,16 @@ void visit_world_state(W& w, V& v) {
   v.fixed("rigid/fy", r.fy);
   v.fixed("rigid/torque", r.torque);
   v.scalar("drag/rate", w.drag.rate);  // the current stage's
+  // The guards' running worst values, so a resumed run reports the worst over the whole run.
+  // (The trip fields are not kept: a run whose guard tripped has stopped.)
+  auto& g = w.guard;
+  v.scalar("guards/max_speed_seen", g.max_speed_seen);
+  v.scalar("guards/worst_penetration", g.worst_penetration);
+  v.scalar("guards/worst_penetration_depth", g.worst_penetration_depth);
+  v.scalar("guards/worst_penetration_step", g.worst_penetration_step);
+  v.scalar("guards/worst_penetration_element_a", g.worst_penetration_elements[0]);
+  v.scalar("guards/worst_penetration_element_b", g.worst_penetration_elements[1]);
+  v.scalar("guards/smallest_step_ratio", g.smallest_step_ratio);
 }
 
 template <class C, class V>

@@ -13,6 +13,7 @@
 #include "engine/mesh/mesh.hpp"
 #include "engine/mesh/mesh_mirror.hpp"
 #include "engine/mesh/mesh_order.hpp"
+#include "systems/contact_search/contact_search.hpp"
 #include "systems/internal_force/internal_force_kernels.hpp"
 #include "systems/rigid_body/rigid_body.hpp"
 
@@ -132,10 +133,9 @@ void build_contact(const SceneSpec& spec, World& w) {
   double h = std::numeric_limits<double>::infinity();
   const auto& p = w.nodes.reference;
   const auto& el = w.elements;
-  for (std::size_t e = 0; e < el.size(); ++e)
-    if (el.boundary[e])
-      h = std::min(h, cst::min_altitude({p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
-                                         p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]}));
+  for (const auto e : contact_capable_elements(w))
+    h = std::min(h, cst::min_altitude({p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
+                                       p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]}));
   w.contact.buffer = c.buffer.value_or(0.25 * h);
 }
 
@@ -143,29 +143,42 @@ void build_contact(const SceneSpec& spec, World& w) {
 
 DtBudget compute_dt_budget(const World& w, bool contact) {
   DtBudget b;
-  b.limit = std::numeric_limits<double>::infinity();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto limit_of = [&](const char* kind) {
+    DtLimit l;
+    l.kind = kind;
+    l.limit = inf;
+    return l;
+  };
+  DtLimit elem = limit_of("element"), damp = limit_of("damping"), cont = limit_of("contact");
+  bool damped = false;
   const auto& el = w.elements;
   const auto& p = w.nodes.reference;
+  auto tri = [&](std::size_t e) {
+    return cst::Tri{p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
+                    p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]};
+  };
+  auto take = [&](DtLimit& l, double dt, std::size_t e, const std::string& material, double h,
+                  double c, double zeta) {
+    if (!(dt < l.limit)) return;
+    l.limit = dt;
+    l.element = static_cast<std::int64_t>(e);
+    l.body = w.bodies.name[el.body[e].index()];
+    l.material = material;
+    l.altitude = h;
+    l.wave_speed = c;
+    l.damping_ratio = zeta;
+  };
   // The element limit of deformable triangles only: rigid and fixed bodies have no elastic waves.
   for (std::size_t e = 0; e < el.size(); ++e) {
     if (w.bodies.kind[el.body[e].index()] != BodyKind::Deformable) continue;
     const Material& mat = w.materials[el.material[e]];
-    const cst::Tri r{p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
-                     p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]};
-    const double c = mat.p_wave_speed(w.plane);
-    const double zeta =
-        cst::highest_mode_damping(el.eta[e], mat.density, c, cst::min_altitude(r));
-    const double dt = cst::critical_step(r, c, zeta);
-    if (dt < b.limit) {
-      b.limit = dt;
-      b.element = static_cast<std::int64_t>(e);
-      b.body = w.bodies.name[el.body[e].index()];
-      b.material = mat.name;
-      b.altitude = cst::min_altitude(r);
-      b.wave_speed = c;
-      b.damping_ratio = zeta;
-      b.limited_by = "element";
-    }
+    const cst::Tri r = tri(e);
+    const double c = mat.p_wave_speed(w.plane), h = cst::min_altitude(r);
+    const double zeta = cst::highest_mode_damping(el.eta[e], mat.density, c, h);
+    take(elem, cst::critical_step(r, c, 0.0), e, mat.name, h, c, 0.0);
+    if (zeta > 0) damped = true;
+    take(damp, cst::critical_step(r, c, zeta), e, mat.name, h, c, zeta);
   }
   // Contact limit (PHYSICS.md section 4: "about h sqrt(rho / p)"). An edge of length L at depth
   // d in a target triangle of altitude h feels f = p L 3 d / h (phi = 3 d / h); on a lumped
@@ -174,36 +187,45 @@ DtBudget compute_dt_budget(const World& w, bool contact) {
   // Rigid bodies keep the limit of their boundary triangles' own lumped masses: conservative,
   // since a rigid body's effective mass at a contact point is far larger.
   const auto& laws = w.contact_laws;
-  if (laws.materials == 0 || !contact) return b;
-  std::vector<double> pmax(w.materials.size(), 0.0);
-  std::vector<std::string> partner(w.materials.size());
-  for (std::size_t i = 0; i < w.bodies.size(); ++i)
-    for (std::size_t j = 0; j < w.bodies.size(); ++j) {
-      if (i == j || w.bodies.kind[i] == BodyKind::Fixed) continue;
-      const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
-      const double pen = laws.penalty[laws.index(a, o)];
-      if (pen > pmax[a.index()]) pmax[a.index()] = pen, partner[a.index()] = w.materials[o].name;
-    }
-  for (std::size_t e = 0; e < el.size(); ++e) {
-    if (!el.boundary[e]) continue;
-    const Material& mat = w.materials[el.material[e]];
-    const double pen = pmax[el.material[e].index()];
-    if (!(pen > 0)) continue;
-    const cst::Tri r{p.x[el.node[0][e]], p.y[el.node[0][e]], p.x[el.node[1][e]],
-                     p.y[el.node[1][e]], p.x[el.node[2][e]], p.y[el.node[2][e]]};
-    const double h = cst::min_altitude(r);
-    const double dt = h * std::sqrt(mat.density / pen) / 3.0;
-    if (dt < b.limit) {
-      b.limit = dt;
-      b.element = static_cast<std::int64_t>(e);
-      b.body = w.bodies.name[el.body[e].index()];
-      b.material = mat.name + "' against '" + partner[el.material[e].index()];
-      b.altitude = h;
-      b.wave_speed = std::sqrt(pen / mat.density);
-      b.damping_ratio = 0;
-      b.limited_by = "contact";
+  if (laws.materials > 0 && contact) {
+    std::vector<double> pmax(w.materials.size(), 0.0);
+    std::vector<std::string> partner(w.materials.size());
+    for (std::size_t i = 0; i < w.bodies.size(); ++i)
+      for (std::size_t j = 0; j < w.bodies.size(); ++j) {
+        if (i == j || w.bodies.kind[i] == BodyKind::Fixed) continue;
+        const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
+        const double pen = laws.penalty[laws.index(a, o)];
+        if (pen > pmax[a.index()]) pmax[a.index()] = pen, partner[a.index()] = w.materials[o].name;
+      }
+    for (const auto ei : contact_capable_elements(w)) {
+      const auto e = static_cast<std::size_t>(ei);
+      const Material& mat = w.materials[el.material[e]];
+      const double pen = pmax[el.material[e].index()];
+      if (!(pen > 0)) continue;
+      const double h = cst::min_altitude(tri(e));
+      const double before = cont.limit;
+      take(cont, h * std::sqrt(mat.density / pen) / 3.0, e,
+           mat.name + "' against '" + partner[el.material[e].index()], h,
+           std::sqrt(pen / mat.density), 0.0);
+      if (cont.limit < before) cont.penalty = pen;
     }
   }
+  b.limits.push_back(elem);
+  if (damped) b.limits.push_back(damp);
+  if (cont.element >= 0) b.limits.push_back(cont);
+  const DtLimit* best = nullptr;
+  for (const auto& l : b.limits)
+    if (l.element >= 0 && (!best || l.limit < best->limit)) best = &l;
+  b.limit = inf;
+  if (!best) return b;
+  b.limit = best->limit;
+  b.element = best->element;
+  b.body = best->body;
+  b.material = best->material;
+  b.altitude = best->altitude;
+  b.wave_speed = best->wave_speed;
+  b.damping_ratio = best->damping_ratio;
+  b.limited_by = best->kind == "contact" ? "contact" : "element";
   return b;
 }
 

@@ -23,6 +23,7 @@ Access Energy::access() const {
   if (!world_.elements.dissipated.empty()) a.reads.push_back("element.dissipated");
   if (world_.contact_laws.materials > 0) a.reads.insert(a.reads.end(), {"contact.pairs", "contact.totals"});
   if (world_.rigid.size() > 0) a.reads.insert(a.reads.end(), {"rigid.state", "rigid.wrench"});
+  if (world_.contact_laws.any_friction()) a.reads.push_back("contact.slip");
   a.writes = {"energy.totals"};
   return a;
 }
@@ -42,7 +43,7 @@ void Energy::run(const StepContext& ctx) {
   // Kinetic energy of the deformable nodes (fixed nodes are at rest, rigid bodies below); work
   // of loads and prescribed motion on every node.
   const auto sums = chunk_sum<3>(node_chunks_, [&](std::size_t b, std::size_t e) {
-    double ke = 0.0, work = 0.0, half = 0.0;
+    double ke = 0.0, work = 0.0, fv = 0.0;
     for (std::size_t i = b; i < e; ++i) {
       double fx = 0.0, fy = 0.0;
       for (const auto* col : cols) {
@@ -56,22 +57,17 @@ void Energy::run(const StepContext& ctx) {
       const double vy1 = v.y[i] + dt * fy * im[i];
       ke += 0.5 * m[i] * (v.x[i] * vx1 + v.y[i] * vy1);
       if (has_work) work += w.nodes.work[i];
-      if (has_ext) half += ext.x[i] * v.x[i] + ext.y[i] * v.y[i];
+      if (has_ext) fv += ext.x[i] * v.x[i] + ext.y[i] * v.y[i];
     }
-    return std::array<double, 3>{ke, work, half};
+    return std::array<double, 3>{ke, work, fv};
   });
-  // The kinetic energy above already contains half of this step's push by the loads
-  // (v_{n+1/2} is predicted with f_n), so the work counts it too: 1/2 dt f_ext,n . v_{n-1/2}.
-  // Without it the balance misses the boundary terms of the summed work, O(dt f v), which
-  // matter for velocity-dependent loads such as a stage's drag. (Deformable nodes only: rigid
-  // bodies keep the O(dt f v) boundary term.)
-  double half = sums[2];
-  double ke = sums[0] + rigid_kinetic_energy(w.rigid, dt);
+  double ke = sums[0] + rigid_kinetic_energy(w.rigid, dt), fv = sums[2];
   double external_work = sums[1];
   if (has_work && w.rigid.size() > 0)
     for (std::size_t k = 0; k < w.rigid.size(); ++k)
       for (auto i = w.rigid.node_begin[k]; i < w.rigid.node_end[k]; ++i) external_work += w.nodes.work[i];
-  // Prescribed components: v_{n+1/2} is the prescribed velocity at t_n + dt/2.
+  // Prescribed components: v_{n+1/2} is the prescribed velocity at t_n + dt/2; the reaction
+  // R = m (v_{n+1/2} - v_{n-1/2}) / dt - f does work on them.
   const auto& c = w.constraints;
   for (std::size_t k = 0; k < c.size(); ++k) {
     const auto i = static_cast<std::size_t>(c.node[k]);
@@ -81,8 +77,16 @@ void Energy::run(const StepContext& ctx) {
     const double vfree = vold + dt * f * im[i];
     const double req = c.velocity(k, ctx.time + 0.5 * dt);
     ke += 0.5 * m[i] * vold * (req - vfree);
-    if (has_ext) half -= (c.component[k] == 0 ? ext.x[i] : ext.y[i]) * vold;  // prescribed: none
+    if (has_work && im[i] > 0.0) fv += (m[i] * (req - vold) / dt - f) * vold;
   }
+  // The work consistent with that kinetic energy: KE_{n+1} - KE_n = (f_n + f_{n+1}) / 2 .
+  // (x_{n+1} - x_n), so W_n = sum_{k<n} dt (F_k + F_{k+1}) / 2 . v_{k+1/2} for the external and
+  // reaction forces F. Integration accumulates sum_{k<n} dt F_k . (v_{k-1/2} + v_{k+1/2}) / 2
+  // (node.work); summation by parts makes the two differ by dt/2 (F_n . v_{n-1/2} - F_0 .
+  // v_{-1/2}), a term of order omega dt relative to the work (3 % of it for a suddenly loaded
+  // block at 120 steps per period) that is added here.
+  const double edge = 0.5 * dt * fv;
+  if (std::isnan(w.energy.initial_total)) w.energy.work_start = edge;
   double viscous = 0.0;
   if (!w.elements.dissipated.empty()) {
     const auto& d = w.elements.dissipated;
@@ -95,12 +99,12 @@ void Energy::run(const StepContext& ctx) {
   auto& en = w.energy;
   en.kinetic = ke;
   en.strain = elements_.empty() ? 0.0 : total_strain_energy(w, elements_);
-  en.external_work = external_work + 0.5 * dt * half;
+  en.external_work = external_work + edge - en.work_start;
   en.viscous = viscous;
   en.contact = w.pairs.size() > 0 ? total_contact_energy(w) : 0.0;
   en.friction = w.contact.friction_dissipated;
   en.sampled_step = ctx.step;
-  if (std::isnan(en.initial_total)) en.initial_total = en.total() - en.external_work;
+  if (std::isnan(en.initial_total)) en.initial_total = en.total();
 }
 
 }  // namespace gouge
