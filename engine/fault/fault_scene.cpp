@@ -105,8 +105,7 @@ FaultSummary expand_fault(SceneSpec& spec) {
   // gets: 0.85 measured) per unit length between the foam blocks, plus the teeth of both rows
   // (pi rt^2 per tooth period). The foam then confines the gouge ends without carrying P.
   const double period = f.tooth_diameter + f.tooth_gap;
-  double disks = 0;
-  for (const double r : pack.radius) disks += std::numbers::pi * r * r;
+  const double disks = sum.packing_fraction * (ps.x1 - ps.x0) * (ps.y1 - ps.y0);  // their area
   const double consolidated = disks / (0.9 * (teeth_x1 - teeth_x0)) +
                               std::numbers::pi * rt * rt / period;
   const double foam_h = std::min(upper_edge, f.foam_height.value_or(consolidated)) - 2 * gap;

@@ -5,6 +5,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <type_traits>
+
 namespace gouge {
 
 Loads::Loads(World& world) : world_(world) {
@@ -27,28 +29,27 @@ void Loads::run(const StepContext& ctx) {
   const double gx = g * w.gravity.gx, gy = g * w.gravity.gy;
   const double* m = w.nodes.mass.data();
   const double* im = w.nodes.inv_mass.data();
-  if (!w.drag.present) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, w.nodes.size(), kBlock),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                          const double mi = im[i] > 0.0 ? m[i] : 0.0;
-                          f.x[i] = mi * gx;
-                          f.y[i] = mi * gy;
-                        }
-                      });
-  } else {
-    // Explicit drag on the half-step velocity: stable for rate dt < 2, far below in practice.
+  // Explicit drag on the half-step velocity (stable for rate dt < 2, far below in practice);
+  // a scene without drag takes the loop without the velocity read.
+  auto body_forces = [&](auto drag) {
     const double c = w.drag.rate;
     const auto& v = w.nodes.velocity;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, w.nodes.size(), kBlock),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t i = r.begin(); i < r.end(); ++i) {
                           const double mi = im[i] > 0.0 ? m[i] : 0.0;
-                          f.x[i] = mi * (gx - c * v.x[i]);
-                          f.y[i] = mi * (gy - c * v.y[i]);
+                          if constexpr (decltype(drag)::value) {
+                            f.x[i] = mi * (gx - c * v.x[i]);
+                            f.y[i] = mi * (gy - c * v.y[i]);
+                          } else {
+                            f.x[i] = mi * gx;
+                            f.y[i] = mi * gy;
+                          }
                         }
                       });
-  }
+  };
+  if (w.drag.present) body_forces(std::true_type{});
+  else body_forces(std::false_type{});
   // Edge a->b runs counter-clockwise around its body, so the outward normal scaled by the
   // edge length is (yb - ya, xa - xb). Traction t: force t L; pressure p: force -p n (current).
   const auto& t = w.tractions;
