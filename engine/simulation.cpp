@@ -68,7 +68,7 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
   }
   // Guards: the current stable step of each triangle, the contact penetration cap (with
   // contact) and the speed cap (run.max_speed).
-  if (w.elements.size() > 0 || plan.contact || spec.run.max_speed) {
+  if (plan.internal_force || plan.contact || spec.run.max_speed) {
     GuardConfig g;
     g.every = spec.run.guard_every;
     g.max_speed = spec.run.max_speed.value_or(std::numeric_limits<double>::infinity());
@@ -78,7 +78,7 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
       else g.contact_limit = l.limit;
     std::ostringstream why;
     why << "every " << g.every << " steps:";
-    if (w.elements.size() > 0) why << " a triangle's current stable step below dt,";
+    if (plan.internal_force) why << " a triangle's current stable step below dt,";
     if (plan.contact) why << " contact penetration above " << g.max_penetration << " x element altitude,";
     if (spec.run.max_speed) why << " node speed above " << g.max_speed << " m/s,";
     std::string reason = why.str();
@@ -86,7 +86,7 @@ Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(
     systems_.push_back(std::make_unique<Guards>(w, g));
     choices_.push_back({"guards", true, reason});
   } else {
-    choices_.push_back({"guards", false, "no triangles, no contact and no run.max_speed"});
+    choices_.push_back({"guards", false, "no deformable body, no contact and no run.max_speed"});
   }
   if (spec.run.stop_on_balance_error && !spec.output.energy)
     throw InputError(spec.path + ": run.stop_on_balance_error needs the energy balance: set "

@@ -122,13 +122,16 @@ void ContactForce::run(const StepContext& ctx) {
 }
 
 double total_contact_energy(const World& w) {
+  // The tangential springs exist only where friction runs (effects.friction off keeps no slip
+  // state, whatever the laws' coefficients say).
+  const bool springs = w.pairs.slip.size() == w.pairs.size();
   return block_sum<1>(w.pairs.size(), [&](std::size_t begin, std::size_t end) {
     double sum = 0.0;
     contact::PairInput in{};
     for (std::size_t p = begin; p < end; ++p) {
       load_pair(w, p, in);
       sum += contact::pair_energy(in.a, in.b, in.penalty);
-      if (in.mu > 0.0 && in.tangential_penalty > 0.0)
+      if (springs && in.mu > 0.0 && in.tangential_penalty > 0.0)
         sum += contact::tangential_energy(w.pairs.slip[p].data(), in.tangential_penalty);
     }
     return std::array<double, 1>{sum};

@@ -330,7 +330,7 @@ TEST_SUITE("contact_kernels") {
     CHECK(worst_t < 1e-5);
   }
 
-  TEST_CASE("deformation: every nodal force is -dE/dx_j, moving one node at a time (rel 1e-5)") {
+  TEST_CASE("deformation: every nodal force is -dE/dx_j when one node moves at a time (rel 1e-5)") {
     // Moving one node is not a rigid motion: the boundary integrals alone then miss
     // -p (int_S phi_a dA) grad w_j^a (derivation beside add_area_terms). The kernel adds it, so
     // the forces are the exact gradient of the pair energy; report the size of that term.
@@ -367,7 +367,7 @@ TEST_SUITE("contact_kernels") {
     CHECK(worst < 1e-5);
   }
 
-  TEST_CASE("overlap integrals from the edges equal the polygon integrals, any flags (rel 1e-12)") {
+  TEST_CASE("overlap integrals from the edges equal the polygon integrals for any flags (rel 1e-12)") {
     Rng r{17};
     double worst = 0;
     for (int n = 0; n < 1000; ++n) {

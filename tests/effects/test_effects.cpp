@@ -63,7 +63,7 @@ bool has(const std::string& text, const std::string& part) {
 TEST_SUITE("effects") {
   TEST_CASE("single body: internal force and energy and integration only - no contact or load columns") {
     auto sim = test::make_sim(kRun + kMaterial + block("a", 0, 0, 0));
-    CHECK(names(*sim) == Names{"internal_force", "energy", "integration"});
+    CHECK(names(*sim) == Names{"internal_force", "energy", "guards", "integration"});
     const World& w = sim->world();
     CHECK_FALSE(w.nodes.channel(ForceChannel::Contact).allocated());
     CHECK_FALSE(w.nodes.channel(ForceChannel::External).allocated());
@@ -79,7 +79,7 @@ TEST_SUITE("effects") {
   TEST_CASE("two bodies that never meet: no contact systems or columns and no contact dt limit") {
     // At rest, nothing drives the scene: nothing can ever move, 0.2 m apart.
     auto sim = test::make_sim(kRun + kMaterial + kContact + block("a", 0, 0, 0) + block("b", 0.25, 0, 0));
-    CHECK(names(*sim) == Names{"internal_force", "energy", "integration"});
+    CHECK(names(*sim) == Names{"internal_force", "energy", "guards", "integration"});
     const World& w = sim->world();
     CHECK_FALSE(w.nodes.channel(ForceChannel::Contact).allocated());
     CHECK(w.pairs.size() == 0);
@@ -92,7 +92,7 @@ TEST_SUITE("effects") {
     // Moving apart, the energy bound still keeps them apart over 20 steps ...
     auto apart = test::make_sim(kRun + kMaterial + kContact + block("a", 0, 0, -0.1) +
                                 block("b", 0.25, 0, 0.1));
-    CHECK(names(*apart) == Names{"internal_force", "energy", "integration"});
+    CHECK(names(*apart) == Names{"internal_force", "energy", "guards", "integration"});
     // ... but not over 10 s, nor when they move towards each other, nor under gravity.
     auto long_run = test::make_sim("[run]\nend_time = 10\n" + kMaterial + kContact +
                                    block("a", 0, 0, -0.1) + block("b", 0.25, 0, 0.1));
@@ -114,7 +114,7 @@ TEST_SUITE("effects") {
   TEST_CASE("frictionless contact: the frictionless variant and no friction state") {
     auto sim = test::make_sim(kRun + kMaterial + kContact + block("a", 0, 0, 1) + block("b", 0.0502, 0, -1));
     CHECK(names(*sim) == Names{"contact_search", "internal_force", "contact_force_frictionless",
-                               "energy", "integration"});
+                               "energy", "guards", "integration"});
     const World& w = sim->world();
     CHECK(w.nodes.channel(ForceChannel::Contact).allocated());
     CHECK_FALSE(w.nodes.channel(ForceChannel::External).allocated());
@@ -134,7 +134,7 @@ TEST_SUITE("effects") {
                                   "[[constraint]]\nbody = \"plate\"\nset = \"bottom\"\nvx = 0\nvy = 0\n",
                               {"model.gravity=[0, -9.81]"});
     CHECK(names(*sim) == Names{"contact_search", "loads", "internal_force", "contact_force_frictionless",
-                               "rigid_force", "energy", "rigid_motion", "integration"});
+                               "rigid_force", "energy", "guards", "rigid_motion", "integration"});
     const World& w = sim->world();
     const auto plate_elements =
         static_cast<std::size_t>(w.bodies.element_end[0] - w.bodies.element_begin[0]);
@@ -149,7 +149,7 @@ TEST_SUITE("effects") {
     auto sim = test::make_sim(kRun + kMaterial + kContact + disk("a", 0, 0, "rigid", "velocity = [1, 0]\n") +
                               disk("b", 0.025, 0, "rigid") + disk("wall", 0.05, 0, "fixed"));
     CHECK(names(*sim) == Names{"contact_search", "contact_force_frictionless", "rigid_force",
-                               "energy", "rigid_motion"});
+                               "energy", "guards", "rigid_motion"});
     const World& w = sim->world();
     CHECK_FALSE(w.nodes.channel(ForceChannel::Internal).allocated());
     CHECK(w.elements.slot_fx.empty());
@@ -160,14 +160,14 @@ TEST_SUITE("effects") {
   TEST_CASE("no loads: gravity switched off by [effects] leaves no loads node and no load column") {
     auto sim = test::make_sim(kRun + kMaterial + block("a", 0, 0, 0),
                               {"model.gravity=[0, -9.81]", "effects.loads=off"});
-    CHECK(names(*sim) == Names{"internal_force", "energy", "integration"});
+    CHECK(names(*sim) == Names{"internal_force", "energy", "guards", "integration"});
     CHECK_FALSE(sim->world().nodes.channel(ForceChannel::External).allocated());
     const auto& c = sim->choices()[1];
     CHECK(c.name == "loads");
     CHECK(c.reason == "effects.loads = \"off\"");
     // and without [effects], gravity brings it in
     auto on = test::make_sim(kRun + kMaterial + block("a", 0, 0, 0), {"model.gravity=[0, -9.81]"});
-    CHECK(names(*on) == Names{"loads", "internal_force", "energy", "integration"});
+    CHECK(names(*on) == Names{"loads", "internal_force", "energy", "guards", "integration"});
   }
 
   TEST_CASE("damping: the undamped variant unless a material has damping - effects.damping = off zeroes it") {

@@ -270,7 +270,11 @@ element_size = 0.005
 )");
     World& w = sim->world();
     const auto block_nodes = w.bodies.node_end[1] - w.bodies.node_begin[1];
-    CHECK(sim->choices().back().reason == std::to_string(block_nodes) + " nodes of 1 deformable body");
+    const auto& choices = sim->choices();
+    const auto integration = std::find_if(choices.begin(), choices.end(),
+                                          [](const SystemChoice& c) { return c.name == "integration"; });
+    REQUIRE(integration != choices.end());
+    CHECK(integration->reason == std::to_string(block_nodes) + " nodes of 1 deformable body");
     for (Step s = 0; s < sim->planned_steps(); ++s) sim->step();
     for (auto i = w.bodies.node_begin[0]; i < w.bodies.node_end[0]; ++i) {
       CHECK(w.nodes.position.x[i] == w.nodes.reference.x[i]);  // exactly: no integration at all

@@ -65,7 +65,7 @@ void check_case(const Case& c) {
 }  // namespace
 
 TEST_SUITE("stability") {
-  TEST_CASE("dt above the limit: refused at 1.05 x, stopped by a guard where it goes unstable") {
+  TEST_CASE("dt above the limit: refused at 1.05 x and stopped by a guard where it goes unstable") {
     const std::vector<Case> cases = {
         {"stability/confined_block.toml", {"run.steps=2000"}, 1.5},
         {"stability/foam_drop.toml", {"run.end_time=\"0.2 ms\""}, 1.5},
