@@ -144,7 +144,7 @@ FaultSummary expand_fault(SceneSpec& spec) {
     spec.stages.push_back({"consolidation", std::max(f.shear_start, f.load_ramp), true, 1e-3,
                            f.load_ramp, "lower", f.normal_load * w, 0.1,
                            f.consolidation_drag, f.line});
-    spec.stages.push_back({"shearing", 1e30, false, 1e-3, 0.0, "", 0.0, 0.05, 0.0, f.line});
+    spec.stages.push_back({"shearing", 1e30, false, 1e-3, 0.0, "", 0.0, 0.05, f.shear_drag, f.line});
   }
   spec.constraints.push_back(
       {"upper_bar", "top", f.shear_velocity, 0.0, f.shear_ramp, 0.0, "shearing", f.line});

@@ -4,7 +4,7 @@
 //   [run]          dt (time > 0), dt_safety (0 < x <= 1, 0.5), end_time (time > 0) | steps
 //                  (int > 0) (exactly one*), allow_unstable_dt (false), threads (int >= 0, 0),
 //                  progress_interval (time >= 0, wall seconds, 2 s), stop_on_balance_error
-//                  (> 0, off), max_speed (velocity > 0, off), guard_every (int >= 1, 10)
+//                  (> 0, off), max_speed (velocity > 0, off), guard_every (int >= 1, 50)
 //   [model]        plane = "strain" | "stress" ("strain"), gravity = [gx, gy] (acceleration,
 //                  [0, 0]), gravity_ramp (time >= 0, 0)
 //   [output]       file (string, "": SCENE.h5), series_every (int >= 1, 1), snapshot_every
@@ -628,7 +628,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
                 "particle_element", "min_gap", "seed", "sensor_margin", "normal_load",
                 "shear_velocity", "load_ramp", "shear_start", "shear_ramp", "particle_material",
                 "plate_material", "bar_material", "foam_material", "bar_friction",
-                "consolidation_drag", "foam_height", "bar_penalty", "particle_kind"});
+                "consolidation_drag", "shear_drag", "foam_height", "bar_penalty", "particle_kind"});
   f.line = e.line();
   auto positive = [&](std::string_view key, double& v, Dimension dim) {
     v = e.quantity(key, dim, v);
@@ -681,6 +681,8 @@ void read_fault(const Entry& e, FaultSpec& f) {
   e.check(f.shear_ramp >= 0, "shear_ramp", "must be >= 0");
   f.consolidation_drag = e.quantity("consolidation_drag", kAngularVelocity, f.consolidation_drag);
   e.check(f.consolidation_drag >= 0, "consolidation_drag", "must be >= 0 (1/s)");
+  f.shear_drag = e.quantity("shear_drag", kAngularVelocity, f.shear_drag);
+  e.check(f.shear_drag >= 0, "shear_drag", "must be >= 0 (1/s)");
   if (e.has("bar_penalty")) {
     f.bar_penalty = e.quantity("bar_penalty", kPressure, 0.0);
     e.check(*f.bar_penalty > 0, "bar_penalty", "must be > 0");

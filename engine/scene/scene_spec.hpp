@@ -25,7 +25,7 @@ struct RunSpec {
   // checks speeds and contact penetration every guard_every steps.
   std::optional<double> stop_on_balance_error;
   std::optional<double> max_speed;
-  std::int64_t guard_every = 10;
+  std::int64_t guard_every = 50;
 };
 
 struct ModelSpec {
@@ -186,6 +186,7 @@ struct FaultSpec {
   double shear_start = 40e-3;                          // s: the top bar starts at V
   double shear_ramp = 1e-3;                            // s
   double consolidation_drag = 0;                       // 1/s: drag of the consolidation stage
+  double shear_drag = 0;                               // 1/s: drag of the shearing stage
   // m; default: a little under the consolidated gouge (the disks at packing fraction 0.9
   // plus the teeth), so the foam confines the gouge ends without carrying the load P.
   std::optional<double> foam_height;
