@@ -65,15 +65,19 @@ void set_option_if_present(const char* name, double value) {
   }
 }
 
-// Initialises Gmsh once per process. Not thread-safe, like Gmsh itself.
+// Initialises Gmsh for one meshing call (FinalizeOnExit ends it). Not thread-safe, like Gmsh
+// itself. Gmsh is started afresh for every mesh because it keeps state across models that
+// gmsh::clear() does not reset: the same disc meshed after another model came out with node
+// coordinates one ulp apart, so results depended on what the process had meshed before.
 // gmsh::initialize raises the stack limit to unlimited and sets the C locale from the
 // environment; both are put back so that the rest of the process does not change with it.
 // Options: quiet unless GOUGE_GMSH_VERBOSE is set (and not "0"); errors thrown as exceptions
 // (General.AbortOnError = 2, never exit()); one thread and a fixed random seed so that the
 // same input gives the same mesh; no user configuration files.
+bool gmsh_ready = false;
+
 void ensure_gmsh() {
-  static bool ready = false;
-  if (ready) return;
+  if (gmsh_ready) return;
   rlimit stack{};
   const bool have_stack = getrlimit(RLIMIT_STACK, &stack) == 0;
   const char* loc = std::setlocale(LC_ALL, nullptr);
@@ -103,7 +107,7 @@ void ensure_gmsh() {
   set_option_if_present("Mesh.MeshSizeFactor", 1);
   set_option_if_present("Mesh.SwitchElementTags", 0);
   set_option_if_present("Geometry.MatchGeomAndMesh", 0);
-  ready = true;
+  gmsh_ready = true;
 }
 
 // Holds LC_NUMERIC at "C" (Gmsh's readers use fscanf) and puts the caller's back afterwards.
@@ -122,19 +126,20 @@ class NumericLocaleC {
   std::string saved_;
 };
 
-// Clears Gmsh's models when leaving a call, so that no mesh outlives it.
-class ClearOnExit {
+// Finalises Gmsh when leaving a call, so that no mesh and no Gmsh state outlives it.
+class FinalizeOnExit {
  public:
-  ClearOnExit() = default;
-  ~ClearOnExit() {
+  FinalizeOnExit() = default;
+  ~FinalizeOnExit() {
     try {
-      gmsh::clear();
+      gmsh::finalize();
     } catch (...) {
-      spdlog::debug("Gmsh: clearing the model failed");
+      spdlog::debug("Gmsh: finalising failed");
     }
+    gmsh_ready = false;
   }
-  ClearOnExit(const ClearOnExit&) = delete;
-  ClearOnExit& operator=(const ClearOnExit&) = delete;
+  FinalizeOnExit(const FinalizeOnExit&) = delete;
+  FinalizeOnExit& operator=(const FinalizeOnExit&) = delete;
 };
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
@@ -1041,7 +1046,7 @@ MeshData mesh_rectangle(double x0, double y0, double w, double h, double element
   check_shape_size(origin, w * h, element_size);
   ensure_gmsh();
   const NumericLocaleC locale;
-  const ClearOnExit clear;
+  const FinalizeOnExit clear;
   gmsh_call(origin, [&] {
     gmsh::clear();
     gmsh::model::add("gouge_rectangle");
@@ -1076,7 +1081,7 @@ MeshData mesh_disk(double cx, double cy, double r, double element_size) {
   check_shape_size(origin, std::numbers::pi * r * r, element_size);
   ensure_gmsh();
   const NumericLocaleC locale;
-  const ClearOnExit clear;
+  const FinalizeOnExit clear;
   gmsh_call(origin, [&] {
     gmsh::clear();
     gmsh::model::add("gouge_disk");
@@ -1103,7 +1108,7 @@ MeshData mesh_half_disk(double cx, double cy, double r, double element_size) {
   check_shape_size(origin, 0.5 * std::numbers::pi * r * r, element_size);
   ensure_gmsh();
   const NumericLocaleC locale;
-  const ClearOnExit clear;
+  const FinalizeOnExit clear;
   gmsh_call(origin, [&] {
     gmsh::clear();
     gmsh::model::add("gouge_half_disk");
@@ -1127,7 +1132,7 @@ MeshData read_msh(const std::string& path) {
   const std::string bytes = read_file_bytes(path, origin);
   const std::string screened = MshScreen(bytes, origin).run();
   const PrivateFile copy(screened, origin);
-  const ClearOnExit clear;
+  const FinalizeOnExit clear;
   MeshData m;
   gmsh_call(
       origin,
@@ -1328,7 +1333,7 @@ MeshData mesh_toothed_plate(const ToothedPlateSpec& p) {
 
   ensure_gmsh();
   const NumericLocaleC locale;
-  const ClearOnExit clear;
+  const FinalizeOnExit clear;
   const FieldSizingOnly sizing;
   std::vector<std::array<double, 2>> centres_xy;
   gmsh_call(origin, [&] {

@@ -302,6 +302,19 @@ element_size = 0.005
     CHECK(e.find("is fixed and never moves") != std::string::npos);
   }
 
+  TEST_CASE("a scene built twice in one process has bitwise the same nodes whatever came before") {
+    // Regression: after the scene-rule cases above had meshed their rectangles, the disc stack
+    // built twice came out with coordinates one ulp apart (Gmsh kept state between meshes), and
+    // the 1-and-2-thread comparison below failed when run in one process with them.
+    std::string e = error_of("[run]\nsteps = 5\ndt = 1e-5\n" + kMaterial + rectangle("rigid") +
+                             "[[constraint]]\nbody = \"r\"\nset = \"left\"\nvx = 0\n");
+    CHECK(e.find("deformable bodies only") != std::string::npos);
+    const auto a = test::load_sim("verification/disc_stack.toml");
+    const auto b = test::load_sim("verification/disc_stack.toml");
+    CHECK(a->world().nodes.position.x == b->world().nodes.position.x);
+    CHECK(a->world().nodes.position.y == b->world().nodes.position.y);
+  }
+
   TEST_CASE("rigid discs on a stack with friction: bitwise identical on 1 and 2 threads") {
     // Three of the five discs rigid, between deformable discs and on the clamped deformable
     // floor: rigid-rigid, rigid-deformable and deformable-deformable contacts with friction.
