@@ -4,6 +4,7 @@
 // Coulomb friction with a tangential penalty and the exact pair energy. No stores, no threads, no
 // allocation, no logging. Units: m, s, penalties Pa, forces per unit thickness N/m, energies J/m.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -30,7 +31,7 @@ inline double size2(const Tri& t) {
   double m = 0.0;
   for (int k = 0; k < 3; ++k) {
     const P2 e = sub(t.p[(k + 1) % 3], t.p[k]);
-    m = std::fmax(m, e.x * e.x + e.y * e.y);
+    m = std::max(m, e.x * e.x + e.y * e.y);
   }
   return m;
 }
@@ -65,7 +66,7 @@ inline P2 barycentric_gradient(const Tri& t, int k) {
 inline double phi(const Tri& t, P2 q) {
   double w[3];
   if (!barycentric(t, q, w)) return 0.0;
-  return 3.0 * std::fmin(w[0], std::fmin(w[1], w[2]));
+  return 3.0 * std::min(w[0], std::min(w[1], w[2]));
 }
 
 // Barycentric coordinates of t along x(s) = a + s (b - a), s in [0, 1]: w_k(s) = w0[k] + s dw[k].
@@ -95,9 +96,9 @@ inline bool clip_interval(const SegmentBary& sb, double& s0, double& s1) {
     }
     const double s = -a / d;
     if (d > 0.0)
-      lo = std::fmax(lo, s);
+      lo = std::max(lo, s);
     else
-      hi = std::fmin(hi, s);
+      hi = std::min(hi, s);
   }
   if (!(hi > lo)) {
     s0 = s1 = 0.0;
@@ -158,8 +159,8 @@ inline bool integrate_segment(EdgeIntegrals& e) {
       cut[k - 1] = tmp;
     }
   auto phi_at = [&](double s) {
-    const double m = std::fmin(w.at(0, s), std::fmin(w.at(1, s), w.at(2, s)));
-    return std::fmax(0.0, 3.0 * m);  // clamp the round-off below zero at the clip ends
+    const double m = std::min(w.at(0, s), std::min(w.at(1, s), w.at(2, s)));
+    return std::max(0.0, 3.0 * m);  // clamp the round-off below zero at the clip ends
   };
   double fa = phi_at(cut[0]);
   for (int i = 0; i + 1 < n; ++i) {
@@ -229,7 +230,7 @@ inline double overlap_area(const Tri& a, const Tri& b) {
   double a2 = 0.0;
   const P2* v = buf[cur];
   for (int i = 1; i + 1 < n; ++i) a2 += cross(sub(v[i], v[0]), sub(v[i + 1], v[0]));
-  return std::fmax(0.0, 0.5 * a2);
+  return std::max(0.0, 0.5 * a2);
 }
 
 // Input of one triangle pair. Each pair is evaluated once (both orderings inside).
@@ -329,14 +330,14 @@ inline void contactor_pass(const Tri& c, const double (*wc)[3], P2 ct, std::uint
       ft[m].x += gx * e.j[m];
       ft[m].y += gy * e.j[m];
     }
-    const double len = std::hypot(ex, ey);
+    const double len = std::sqrt(ex * ex + ey * ey);
     const double fn = p * len * e.i0;
     fn_sum += fn;
     if constexpr (kFriction) {
       // Coulomb friction with a tangential penalty (PHYSICS.md section 2), applied at the
       // first-moment centroid s* = int s phi ds / int phi ds of the normal force.
       double ss = e.i0 > 0.0 ? e.i1 / e.i0 : 0.5 * (e.s0 + e.s1);
-      ss = std::fmin(e.s1, std::fmax(e.s0, ss));
+      ss = std::min(e.s1, std::max(e.s0, ss));
       const double tx = ex / len, ty = ey / len;
       double wt[3], vtx = 0.0, vty = 0.0;
       for (int m = 0; m < 3; ++m) {
@@ -387,15 +388,15 @@ inline void add_area_terms(const Tri& t, double p, double it, P2* ft) {
 
 // Axis-aligned boxes of the two triangles overlap (touching counts).
 inline bool boxes_touch(const Tri& a, const Tri& b) {
-  const double ax0 = std::fmin(a.p[0].x, std::fmin(a.p[1].x, a.p[2].x));
-  const double ax1 = std::fmax(a.p[0].x, std::fmax(a.p[1].x, a.p[2].x));
-  const double bx0 = std::fmin(b.p[0].x, std::fmin(b.p[1].x, b.p[2].x));
-  const double bx1 = std::fmax(b.p[0].x, std::fmax(b.p[1].x, b.p[2].x));
+  const double ax0 = std::min(a.p[0].x, std::min(a.p[1].x, a.p[2].x));
+  const double ax1 = std::max(a.p[0].x, std::max(a.p[1].x, a.p[2].x));
+  const double bx0 = std::min(b.p[0].x, std::min(b.p[1].x, b.p[2].x));
+  const double bx1 = std::max(b.p[0].x, std::max(b.p[1].x, b.p[2].x));
   if (ax0 > bx1 || bx0 > ax1) return false;
-  const double ay0 = std::fmin(a.p[0].y, std::fmin(a.p[1].y, a.p[2].y));
-  const double ay1 = std::fmax(a.p[0].y, std::fmax(a.p[1].y, a.p[2].y));
-  const double by0 = std::fmin(b.p[0].y, std::fmin(b.p[1].y, b.p[2].y));
-  const double by1 = std::fmax(b.p[0].y, std::fmax(b.p[1].y, b.p[2].y));
+  const double ay0 = std::min(a.p[0].y, std::min(a.p[1].y, a.p[2].y));
+  const double ay1 = std::max(a.p[0].y, std::max(a.p[1].y, a.p[2].y));
+  const double by0 = std::min(b.p[0].y, std::min(b.p[1].y, b.p[2].y));
+  const double by1 = std::max(b.p[0].y, std::max(b.p[1].y, b.p[2].y));
   return !(ay0 > by1 || by0 > ay1);
 }
 
@@ -441,8 +442,8 @@ inline PairResult pair_forces_impl(const PairInput& in, double* slip) {
                             r.normal_force, r.dissipation, r.overlap, r.ia);
   if (r.overlap) {
     const double third = overlap_area(in.a, in.b) / 3.0;
-    r.ia = std::fmax(0.0, r.ia + third);  // round-off of a vanishing overlap
-    r.ib = std::fmax(0.0, r.ib + third);
+    r.ia = std::max(0.0, r.ia + third);  // round-off of a vanishing overlap
+    r.ib = std::max(0.0, r.ib + third);
     add_area_terms(in.a, in.penalty, r.ia, r.fa);
     add_area_terms(in.b, in.penalty, r.ib, r.fb);
   }

@@ -29,6 +29,16 @@ TEST_SUITE("fault") {
     CHECK(ts < 0.015 - 1e-6);
     CHECK(ts > 0.003);  // not before the load ramp is over
     CHECK(s.worst_balance_error < 0.01);
+    // The stability suite's CI case of the fault (issue 7; the 1e6-step variant is in
+    // tests/stability/test_fault_shearing.cpp): no guard fired (it would have thrown), the worst
+    // penetration well below the guard's cap of 0.5 x altitude, no late detection, and every
+    // triangle's current stable step above dt.
+    const auto& w = sim->world();
+    MESSAGE("worst penetration " << w.guard.worst_penetration << " x altitude, smallest step ratio "
+                                 << w.guard.smallest_step_ratio);
+    CHECK(w.guard.worst_penetration < 0.25);
+    CHECK(w.contact.late_detections == 0);
+    CHECK(w.guard.smallest_step_ratio > 1.0);
 
     const hid_t f = H5Fopen(opt.output_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     REQUIRE(f >= 0);
