@@ -262,7 +262,9 @@ int run_main(int argc, char** argv) {
       print_check(sim, json);
       return kExitOk;
     }
-    const int nthreads = threads > 0 ? threads : static_cast<int>(tbb::info::default_concurrency());
+    // --threads wins over the scene's run.threads; 0 in both: all cores.
+    const int wanted = threads > 0 ? threads : spec.run.threads;
+    const int nthreads = wanted > 0 ? wanted : static_cast<int>(tbb::info::default_concurrency());
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(nthreads));
     Simulation sim(spec);

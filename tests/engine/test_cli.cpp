@@ -46,6 +46,24 @@ TEST_SUITE("cli") {
     CHECK(gouge::test::slurp(tmp.path / "r.log").find("354 steps") != std::string::npos);
   }
 
+  TEST_CASE("run uses the scene's run.threads and --threads wins over it") {
+    gouge::test::TempDir tmp("cli_threads");
+    auto threads_of = [&](const std::string& args) {
+      const fs::path log = tmp.path / "t.log";
+      const int rc = gouge::test::run_gouge("run '" + kDemo + "' -q -o '" + (tmp.path / "t.h5").string() +
+                                                "' --max-steps 2 " + args,
+                                            log);
+      CHECK(rc == 0);
+      const std::string text = gouge::test::slurp(log);
+      INFO(text);
+      const auto at = text.find(" threads");
+      REQUIRE(at != std::string::npos);
+      return text.substr(text.rfind(' ', at - 1) + 1, at - text.rfind(' ', at - 1) - 1);
+    };
+    CHECK(threads_of("--set run.threads=1") == "1");
+    CHECK(threads_of("--set run.threads=1 --threads 2") == "2");
+  }
+
   TEST_CASE("an unstable run exits 3 naming the step and keeps the flushed output") {
     gouge::test::TempDir tmp("cli_unstable");
     const fs::path out = tmp.path / "bad.h5";
