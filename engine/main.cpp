@@ -17,6 +17,7 @@
 
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
+#include "engine/scene/presets.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/simulation.hpp"
 
@@ -68,6 +69,42 @@ const char* kind_name(BodyKind k) {
   return k == BodyKind::Rigid ? "rigid" : k == BodyKind::Fixed ? "fixed" : "deformable";
 }
 
+// The accuracy preset's lines of `gouge check`: what it set and what it measured.
+std::string numerics_text(const NumericsSpec& n) {
+  const NumericsPreset& p = *find_numerics_preset(n.preset);
+  std::ostringstream o;
+  o << "numerics\n  preset \"" << n.preset << "\" set: ";
+  for (std::size_t i = 0; i < n.set.size(); ++i) o << (i ? ", " : "") << n.set[i];
+  if (n.set.empty()) o << "nothing";
+  if (!n.kept.empty()) {
+    o << "; the scene's own values kept: ";
+    for (std::size_t i = 0; i < n.kept.size(); ++i) o << (i ? ", " : "") << n.kept[i];
+  }
+  o << "\n  measured on the reduced fault model (demo.toml, 26 ms, docs/accuracy-cost.md): wall time "
+    << p.cost_ratio << " x \"standard\"; error against the fine reference: mean mu "
+    << p.error_mu << ", stick dVs " << p.error_dvs_over_v << " V, KS distance of the Vc CCDF "
+    << p.ks_vc << "\n";
+  return o.str();
+}
+
+std::string numerics_json(const NumericsSpec& n) {
+  const NumericsPreset& p = *find_numerics_preset(n.preset);
+  std::ostringstream o;
+  o.precision(17);
+  auto list = [&](const std::vector<std::string>& v) {
+    o << "[";
+    for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << "\"" << json_escape(v[i]) << "\"";
+    o << "]";
+  };
+  o << "  \"numerics\": {\"preset\": \"" << n.preset << "\", \"set\": ";
+  list(n.set);
+  o << ", \"kept\": ";
+  list(n.kept);
+  o << ", \"cost_ratio\": " << p.cost_ratio << ", \"error_mu\": " << p.error_mu
+    << ", \"error_dvs_over_v\": " << p.error_dvs_over_v << ", \"ks_vc\": " << p.ks_vc << "},\n";
+  return o.str();
+}
+
 void print_check(const Simulation& sim, bool json) {
   const World& w = sim.world();
   const DtBudget& b = sim.budget();
@@ -115,6 +152,7 @@ void print_check(const Simulation& sim, bool json) {
         << ", \"plate_height\": " << f.plate_height << ", \"packing_fraction\": "
         << f.packing_fraction << ", \"foam_height\": " << f.foam_height << "},\n";
     }
+    if (!sim.spec().numerics.preset.empty()) o << numerics_json(sim.spec().numerics);
     o << "  \"steps\": " << sim.planned_steps() << ",\n  \"end_time\": "
       << static_cast<double>(sim.planned_steps()) * b.dt << "\n}\n";
     std::cout << o.str();
@@ -172,6 +210,7 @@ void print_check(const Simulation& sim, bool json) {
             << (b.dt_from_scene ? "run.dt" : "run.dt_safety") << ")\n";
   std::cout << "  " << sim.planned_steps() << " steps to t = "
             << static_cast<double>(sim.planned_steps()) * b.dt << " s\n";
+  if (!sim.spec().numerics.preset.empty()) std::cout << numerics_text(sim.spec().numerics);
 }
 
 int run_main(int argc, char** argv) {

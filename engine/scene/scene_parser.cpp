@@ -33,6 +33,9 @@
 //   [[interface]]  name* (unique), groups* = ["a", "b"] (body groups; force on b from a)
 //   [[sensors]]    name* (unique), body*, points* = [[x, y], ...] (lengths)
 //   [fault]        the paper's fault model generator (see FaultSpec and scenarios/README.md)
+//   [numerics]     preset = "draft" | "standard" | "reference" (none): sets run.dt_safety and,
+//                  in a [fault] scene, fault.particle_element and fault.plate_element_teeth
+//                  where the scene and --set leave them out (engine/scene/presets.hpp)
 //   [effects]      contact, friction, damping, loads, sensors, probes = "auto" | "on" | "off"
 //                  ("auto"; engine/effects.hpp)
 //   [[stage]]      name* (unique), duration* (time > 0), settle (bool), settle_ratio (0 < r < 1,
@@ -48,6 +51,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
+#include "engine/scene/presets.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/scene/units.hpp"
 
@@ -57,8 +61,9 @@ namespace {
 namespace fs = std::filesystem;
 using Keys = std::vector<std::string_view>;
 
-constexpr std::string_view kTableSections[] = {"run",   "model",   "output",    "contact",
-                                               "fault", "effects", "checkpoint"};
+constexpr std::string_view kTableSections[] = {"run",     "model",      "output",  "contact",
+                                               "fault",   "effects",    "checkpoint",
+                                               "numerics"};
 constexpr std::string_view kArraySections[] = {"material",    "body",        "constraint",
                                                "traction",    "probe",       "contact_law",
                                                "interface",   "sensors",     "stage"};
@@ -814,6 +819,38 @@ void apply_override(toml::table& root, const std::string& text, Context& ctx) {
   ctx.mark(*target->get(key), text);
 }
 
+// [numerics] preset: puts the preset's knobs into the TOML tree where the scene (with its
+// overrides) has none, before the sections are read, so they are checked like any value and
+// messages about them name the preset.
+void apply_numerics_preset(const Entry& e, toml::table& root, Context& ctx, NumericsSpec& out) {
+  e.check_keys("[numerics]", {"preset"});
+  Keys names;
+  for (const NumericsPreset& p : kNumericsPresets) names.push_back(p.name);
+  const auto name = e.choice("preset", names);
+  if (!name) return;
+  out.preset = *name;
+  const NumericsPreset& p = *find_numerics_preset(*name);
+  auto fill = [&](const char* section, const char* key, double value, const std::string& shown) {
+    auto* node = root.get(section);
+    auto* t = node ? node->as_table() : nullptr;
+    if (!t) return;
+    const std::string full = std::string(section) + "." + key;
+    // An explicit run.dt makes dt_safety moot: the scene chose its step.
+    if (t->contains(key) || (full == "run.dt_safety" && t->contains("dt"))) {
+      out.kept.push_back(full);
+      return;
+    }
+    t->insert(key, value);
+    ctx.mark(*t->get(key), "numerics.preset = \"" + *name + "\" sets " + full + " = " + shown);
+    out.set.push_back(full + " = " + shown);
+  };
+  if (!root.contains("run")) root.insert("run", toml::table{});
+  fill("run", "dt_safety", p.dt_safety, format_number(p.dt_safety));
+  fill("fault", "particle_element", p.particle_element, format_number(p.particle_element * 1e3) + " mm");
+  fill("fault", "plate_element_teeth", p.plate_element_teeth,
+       format_number(p.plate_element_teeth * 1e3) + " mm");
+}
+
 // Top level: only known sections, each of the right kind.
 void check_sections(const Context& ctx, const toml::table& root) {
   for (auto&& [k, v] : root) {
@@ -861,6 +898,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
     const auto* t = root.get(name) ? root.get(name)->as_table() : nullptr;
     return Entry(ctx, t ? *t : kEmpty, "[" + name + "]", name);
   };
+  apply_numerics_preset(section("numerics"), root, ctx, spec.numerics);
   read_run(section("run"), spec.run);
   read_model(section("model"), spec.model);
   read_output(section("output"), spec.output);

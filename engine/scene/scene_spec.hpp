@@ -219,6 +219,14 @@ struct SensorSpec {
   int line = 0;
 };
 
+// [numerics]: an accuracy preset (engine/scene/presets.hpp, docs/accuracy-cost.md) that fills in
+// the knobs the scene leaves out; values in the scene or from --set win.
+struct NumericsSpec {
+  std::string preset;              // "" (none), "draft", "standard" or "reference"
+  std::vector<std::string> set;    // what the preset set: "run.dt_safety = 0.9", ...
+  std::vector<std::string> kept;   // knobs the scene set itself: "run.dt_safety", ...
+};
+
 struct SceneSpec {
   std::string path;      // file the scene came from ("<string>" for text)
   std::string text;      // the scene text as read (stored in the output metadata)
@@ -240,6 +248,7 @@ struct SceneSpec {
   FaultSpec fault;
   std::vector<StageSpec> stages;
   EffectsSpec effects;
+  NumericsSpec numerics;
 };
 
 // Parses and validates a scene. `overrides` are "section.key=value" strings (value in TOML

@@ -357,7 +357,7 @@ point = ["0 mm", "24 mm"]
           "poisson, damping");
     CHECK(has(error_of(kMinimal + "[solver]\ntol = 1\n"),
               "scene.toml:16: unknown section [solver]; valid sections: [run], [model], [output], "
-              "[contact], [fault], [effects], [checkpoint], [[material]], [[body]]"));
+              "[contact], [fault], [effects], [checkpoint], [numerics], [[material]], [[body]]"));
     CHECK(has(error_of("[run]\nsteps = 10\nx = [1,\n"), "scene.toml:3:9: TOML syntax error: "));
     CHECK(error_of(replaced(kMinimal, "\"2.5 MPa\"", "\"2.5 m\"")) ==
           "scene.toml:7: key 'material.rubber.young': \"2.5 m\" has dimension m but a pressure "
@@ -461,5 +461,36 @@ TEST_SUITE("scene") {
               "key 'stage.a.series_every': 0 is out of range: must be >= 1"));
     CHECK(has(error_of(kMinimal + replaced(stages, "snapshot_every = 0", "snapshot_every = -2")),
               "key 'stage.a.snapshot_every': -2 is out of range"));
+  }
+}
+
+TEST_SUITE("scene") {
+  TEST_CASE("numerics presets fill in the knobs the scene leaves out and lose to explicit values") {
+    const std::string fault = "[fault]\nparticles = 10\n";
+    // The preset sets dt_safety (and in a [fault] scene the two mesh sizes) ...
+    SceneSpec s = parse_scene_text(kMinimal + fault, "scene.toml", {"numerics.preset=draft"});
+    CHECK(s.numerics.preset == "draft");
+    CHECK(s.run.dt_safety == doctest::Approx(0.9));
+    CHECK(s.fault.particle_element == doctest::Approx(0.5e-3));
+    CHECK(s.fault.plate_element_teeth == doctest::Approx(0.6e-3));
+    CHECK(s.numerics.set.size() == 3);
+    // ... a value in the scene wins, and so does one from --set, whatever their order.
+    s = parse_scene_text(kMinimal + fault + "particle_element = \"0.35 mm\"\n[numerics]\npreset = \"reference\"\n",
+                         "scene.toml", {"run.dt_safety=0.7"});
+    CHECK(s.run.dt_safety == doctest::Approx(0.7));
+    CHECK(s.fault.particle_element == doctest::Approx(0.35e-3));
+    CHECK(s.fault.plate_element_teeth == doctest::Approx(0.3e-3));
+    CHECK(s.numerics.kept == std::vector<std::string>{"run.dt_safety", "fault.particle_element"});
+    // An explicit run.dt keeps dt_safety moot; without [fault] only the step is touched.
+    s = parse_scene_text(kMinimal, "scene.toml", {"numerics.preset=draft", "run.dt=1e-6"});
+    CHECK(s.run.dt_safety == doctest::Approx(0.5));
+    CHECK(s.numerics.set.empty());
+    s = parse_scene_text(kMinimal, "scene.toml", {"numerics.preset=standard"});
+    CHECK(s.run.dt_safety == doctest::Approx(0.8));
+    CHECK(!s.fault.present);
+    // No preset: the defaults.
+    CHECK(parse_scene_text(kMinimal).run.dt_safety == doctest::Approx(0.5));
+    CHECK(error_of(kMinimal, {"numerics.preset=fine"}).find("allowed values: \"draft\", \"standard\", \"reference\"") !=
+          std::string::npos);
   }
 }
