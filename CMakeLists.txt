@@ -86,6 +86,13 @@ set(GOUGE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy, scipy, h5py
 add_test(NAME python_tools COMMAND ${GOUGE_PYTHON} -m unittest discover -s tools/tests -t .
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(python_tools PROPERTIES LABELS python)
+# The accuracy-cost study's small variant (tools/accuracy_cost --smoke, docs/accuracy-cost.md):
+# the analytic cases' errors must fall as the knobs tighten. One thread, a minute or two.
+add_test(NAME accuracy_cost_smoke
+         COMMAND ${GOUGE_PYTHON} -m tools.analysis.accuracy_cost --smoke --gouge $<TARGET_FILE:gouge>
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy_cost_smoke
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(accuracy_cost_smoke PROPERTIES LABELS "verification;python" TIMEOUT 600)
 
 # libFuzzer target for the scene reader (clang only; tools/fuzz/README.md). Built from the
 # reader's own sources, so the fuzz build does not need the rest of the engine.
