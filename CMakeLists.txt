@@ -91,6 +91,7 @@ set_tests_properties(python_tools PROPERTIES LABELS python)
 add_test(NAME accuracy_cost_smoke
          COMMAND ${GOUGE_PYTHON} -m tools.analysis.accuracy_cost --smoke --gouge $<TARGET_FILE:gouge>
                  --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy_cost_smoke
+                 --lock ${CMAKE_CURRENT_BINARY_DIR}/accuracy_cost_smoke.lock
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(accuracy_cost_smoke PROPERTIES LABELS "verification;python" TIMEOUT 600)
 

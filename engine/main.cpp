@@ -81,9 +81,14 @@ std::string numerics_text(const NumericsSpec& n) {
     for (std::size_t i = 0; i < n.kept.size(); ++i) o << (i ? ", " : "") << n.kept[i];
   }
   o << "\n  measured on the reduced fault model (demo.toml, 26 ms, docs/accuracy-cost.md): wall time "
-    << p.cost_ratio << " x \"standard\"; error against the fine reference: mean mu "
-    << p.error_mu << ", stick dVs " << p.error_dvs_over_v << " V, KS distance of the Vc CCDF "
-    << p.ks_vc << "\n";
+    << p.cost_ratio << " x \"standard\" (element-steps " << p.work_ratio
+    << " x); ";
+  if (p.name == "reference")
+    o << "it is the reference the errors are measured against\n";
+  else
+    o << "error against the reference preset's run: mean mu " << p.error_mu << ", stick dVs "
+      << p.error_dvs_over_v << " V, KS distance of the Vc CCDF " << p.ks_vc
+      << " (chaos alone: 0.048, 0.21 V, 0.55)\n";
   return o.str();
 }
 
@@ -100,7 +105,8 @@ std::string numerics_json(const NumericsSpec& n) {
   list(n.set);
   o << ", \"kept\": ";
   list(n.kept);
-  o << ", \"cost_ratio\": " << p.cost_ratio << ", \"error_mu\": " << p.error_mu
+  o << ", \"cost_ratio\": " << p.cost_ratio << ", \"work_ratio\": " << p.work_ratio
+    << ", \"error_mu\": " << p.error_mu
     << ", \"error_dvs_over_v\": " << p.error_dvs_over_v << ", \"ks_vc\": " << p.ks_vc << "},\n";
   return o.str();
 }

@@ -4,7 +4,8 @@ per second and the error against a reference: the analytic answers of PHYSICS.md
 the verification cases, and a fine-setting run for the fault (the demo scene, shortened).
 
     tools/accuracy_cost [--study NAME ...] [--smoke] [--out out/accuracy] [--csv-dir DIR]
-                        [--reuse] [--list]
+                        [--reuse] [--presets] [--plots] [--list]
+    tools/accuracy_cost --table | --replot [--csv-dir DIR]   (from the CSVs, no runs)
 
 Every simulation runs on one thread, one at a time (a lock file serialises them across
 processes). One CSV per study goes to --csv-dir (default: --out), plots with --plots.
@@ -33,12 +34,20 @@ COLUMNS = ("study", "case", "knob", "value", "wall_s", "steps", "triangles",
            "element_steps_per_s", "error", "error_kind", "detail", "command")
 
 
+class RunFailed(RuntimeError):
+    """A gouge run that exited non-zero (3: numerical failure), with its command line."""
+
+    def __init__(self, message, cmd):
+        super().__init__(message)
+        self.cmd = cmd
+
+
 @dataclass
 class Runner:
     """Runs `gouge run` one at a time (lock), single-threaded, and reads /meta of the result."""
     gouge: str
     out: pathlib.Path
-    lock: str = "/tmp/gouge_accuracy_cost.lock"
+    lock: str = "/tmp/gouge_accuracy_cost.lock"  # shared by every study run on the machine
     reuse: bool = False
     timeout: float = 3600
     log: list = field(default_factory=list)
@@ -60,7 +69,8 @@ class Runner:
                                stderr=subprocess.STDOUT, text=True)
             print(f"  exit {r.returncode} after {time.monotonic() - t0:.1f} s", flush=True)
         if r.returncode != 0:
-            raise RuntimeError(f"{shlex.join(cmd)} failed (exit {r.returncode}):\n{r.stdout[-2000:]}")
+            last = [l for l in r.stdout.splitlines() if "error" in l]
+            raise RunFailed(f"exit {r.returncode}: {last[-1] if last else r.stdout[-300:]}", cmd)
         return h5, cmd
 
 
@@ -402,13 +412,12 @@ def fault_variants():
     return [
         ("base", "demo", {}),
         dt("0.79"),   # a change too small to matter: the chaotic floor of the fault errors
+        # (so is the buffer, which changes when pairs are found, not the forces)
         dt("0.5"),
         pe("0.5 mm"),
         te("0.6 mm"),
         pen(2), pen(8),
         ("buffer", "0.1 mm", {"contact.buffer": '"0.1 mm"'}),
-        ("plane", "stress", {"model.plane": '"stress"'}),
-        ("damping", "0.05", {"material.particle.damping": "0.05"}),
     ]
 
 
@@ -425,9 +434,27 @@ def fault_study(runner, presets=None):
                      f"{ref['window'][1] * 1e3:.2f} ms"))
     for knob, value, d in fault_variants():
         name = f"fault/{knob}_{value}".replace(" ", "")
-        h5, cmd = runner.run(FAULT_SCENE, sets(d), name)
+        try:
+            h5, cmd = runner.run(FAULT_SCENE, sets(d), name)
+        except RunFailed as e:   # a step past the stability limit may stop with exit 3
+            rows.append({"study": "fault", "case": "demo_26ms", "knob": knob, "value": value,
+                         "error": math.nan, "error_kind": "failed", "detail": str(e),
+                         "command": command_text(e.cmd)})
+            continue
         errs, detail = fault_errors(h5, ref)
         rows.extend(_row("fault", "demo_26ms", knob, value, h5, cmd, errs, detail))
+    # The floor: the same errors between runs that differ only by a change too small to matter
+    # (dt 0.8 -> 0.79 of the limit, a wider buffer): what chaos alone does over this window.
+    same_physics = {"base": runner.out / "fault/base_demo.h5",
+                    "dt 0.79": runner.out / "fault/dt_safety_0.79.h5",
+                    "buffer 0.1 mm": runner.out / "fault/buffer_0.1mm.h5"}
+    names = [n for n, p in same_physics.items() if p.exists()]
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            errs, detail = fault_errors(same_physics[b], fault_numbers(same_physics[a]))
+            h5 = same_physics[b]
+            rows.extend(_row("fault", "demo_26ms", "chaos_floor", f"{b} vs {a}", h5,
+                             [runner.gouge, "(no run: two runs above compared)"], errs, detail))
     # The presets: "standard" and "reference" have the settings of the base and reference runs
     # (gouge check shows the same model and step), so their rows are those runs'; "draft" runs.
     same = {"standard": ("base", FAULT_BASE), "reference": ("reference", FAULT_REFERENCE)}
@@ -478,8 +505,13 @@ def _row(study, case, knob, value, h5, cmd, errors, detail):
                     "wall_s": round(wall, 3), "steps": steps, "triangles": tris,
                     "element_steps_per_s": round(tris * steps / wall) if wall > 0 else None,
                     "error": e, "error_kind": kind, "detail": detail,
-                    "command": shlex.join(["gouge"] + cmd[1:])})
+                    "command": command_text(cmd)})
     return out
+
+
+def command_text(cmd):
+    """The command line as the CSVs keep it: `gouge ...`, paths relative to the repository."""
+    return shlex.join(["gouge"] + [c.replace(str(ROOT) + "/", "") for c in cmd[1:]])
 
 
 # ---------------------------------------------------------------- driver
@@ -505,8 +537,10 @@ def main(argv=None):
     ap.add_argument("--csv-dir", default=None, help="where the CSVs go (default: --out)")
     ap.add_argument("--plots", action="store_true", help="also plot error against wall time")
     ap.add_argument("--table", action="store_true", help="print the CSVs of --csv-dir as markdown and stop")
+    ap.add_argument("--replot", action="store_true", help="plot the CSVs of --csv-dir and stop")
     ap.add_argument("--presets", action="store_true", help="fault study: also run the presets")
     ap.add_argument("--reuse", action="store_true", help="keep finished runs of the same command")
+    ap.add_argument("--lock", default=Runner.lock, help="lock file that serialises the runs")
     ap.add_argument("--gouge", default=str(ROOT / "build/release/gouge"))
     a = ap.parse_args(argv)
     studies = STUDIES if not a.smoke else SMOKE
@@ -524,7 +558,11 @@ def main(argv=None):
         from tools.analysis.accuracy_plots import markdown_table
         print(markdown_table(csv_dir, a.study))
         return 0
-    runner = Runner(a.gouge, out, reuse=a.reuse)
+    if a.replot:
+        from tools.analysis.accuracy_plots import plot_all
+        print("\n".join(str(p) for p in plot_all(csv_dir) if p))
+        return 0
+    runner = Runner(a.gouge, out, lock=a.lock, reuse=a.reuse)
     status = 0
     for n in names:
         rows = studies[n](runner, PRESETS) if (n == "fault" and a.presets) else studies[n](runner)

@@ -26,13 +26,18 @@ def _float(x):
 
 def plot_study(path, out):
     rows = read_rows(path)
-    kinds = [k for k in dict.fromkeys(r["error_kind"] for r in rows) if k != "none"]
+    kinds = [k for k in dict.fromkeys(r["error_kind"] for r in rows) if k not in ("none", "failed")]
     if not kinds:
         return None
     fig, axes = plt.subplots(1, len(kinds), figsize=(5.5 * len(kinds), 4.2), squeeze=False)
     for ax, kind in zip(axes[0], kinds):
         sel = [r for r in rows if r["error_kind"] == kind]
         for knob in dict.fromkeys(r["knob"] for r in sel):
+            if knob == "chaos_floor":   # runs of the same physics: a level, not a curve
+                floor = max((_float(r["error"]) for r in sel if r["knob"] == knob), default=0)
+                if floor > 0:
+                    ax.axhline(floor, color="0.5", ls="--", label="chaos floor (same physics)")
+                continue
             pts = [(_float(r["wall_s"]), _float(r["error"]), r["value"]) for r in sel if r["knob"] == knob]
             pts = [p for p in pts if p[0] > 0 and p[1] > 0]
             if not pts:
@@ -73,7 +78,7 @@ def markdown_table(directory, studies=None):
         if studies and p.stem not in studies:
             continue
         rows = read_rows(p)
-        kinds = [k for k in dict.fromkeys(r["error_kind"] for r in rows) if k != "none"]
+        kinds = [k for k in dict.fromkeys(r["error_kind"] for r in rows) if k not in ("none", "failed")]
         out.append(f"\n**{p.stem}** ({rows[0]['case']}; error: {', '.join(kinds)})\n")
         out.append("| knob | value | wall s | steps | triangles | element-steps/s | "
                    + " | ".join(kinds) + " |")
@@ -84,5 +89,5 @@ def markdown_table(directory, studies=None):
         for (knob, value), e in seen.items():
             r = e["row"]
             out.append(f"| {knob} | {value} | {_g(r['wall_s'])} | {r['steps']} | {r['triangles']} | "
-                       f"{_g(r['element_steps_per_s'], 2)} | " + " | ".join(_g(e.get(k), 2) for k in kinds) + " |")
+                       f"{_g(r['element_steps_per_s'], 2)} | " + " | ".join(_g(e.get(k), 3) for k in kinds) + " |")
     return "\n".join(out) + "\n"
