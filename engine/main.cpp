@@ -80,7 +80,7 @@ std::string numerics_text(const NumericsSpec& n) {
     o << "; the scene's own values kept: ";
     for (std::size_t i = 0; i < n.kept.size(); ++i) o << (i ? ", " : "") << n.kept[i];
   }
-  o << "\n  measured on the reduced fault model (demo.toml, 26 ms, docs/accuracy-cost.md): wall time "
+  o << "\n  measured on the reduced fault model (demo.toml as of commit 9445e7d, 26 ms, docs/accuracy-cost.md): wall time "
     << p.cost_ratio << " x \"standard\" (element-steps " << p.work_ratio
     << " x); ";
   if (p.name == "reference")

@@ -3,8 +3,8 @@
 // balance closes within 1 % of the largest energy term, no guard fires (a guard stops the run
 // with an exception, which fails the case), the worst penetration stays below the guard's cap
 // with a margin (0.25 x the smaller altitude against the cap of 0.5), and no pair is found
-// already deeply overlapping (no late detection). This slow case runs the whole demo (about 1e6
-// steps, 55 ms of shearing); the CI variant is the demo test in tests/fault/test_demo.cpp, whose
+// already deeply overlapping (no late detection). This slow case runs the whole demo (0.95e6
+// steps, 74 ms of shearing); the CI variant is the demo test in tests/fault/test_demo.cpp, whose
 // 22 ms run (the consolidation and 11 ms of shearing) asserts the same.
 #include <doctest/doctest.h>
 
@@ -15,8 +15,8 @@
 
 namespace {
 
-void shear_and_check(const std::string& end_time) {
-  auto sim = gouge::test::load_sim("demo.toml", {"run.end_time=\"" + end_time + "\""});
+void shear_and_check() {
+  auto sim = gouge::test::load_sim("demo.toml");
   gouge::test::TempDir tmp("fault_shearing");
   gouge::RunOptions opt;
   opt.output_path = (tmp.path / "demo.h5").string();
@@ -40,7 +40,7 @@ void shear_and_check(const std::string& end_time) {
 }  // namespace
 
 TEST_SUITE("stability_slow") {
-  TEST_CASE("fault demo shearing for 55 ms (1e6 steps in all): energy balance within 1 % and no guard fires") {
-    shear_and_check("70 ms");
+  TEST_CASE("fault demo shearing for 74 ms (0.95e6 steps in all): energy balance within 1 % and no guard fires") {
+    shear_and_check();
   }
 }
