@@ -19,6 +19,7 @@
 #include <numbers>
 
 #include "tests/stability/stability_support.hpp"
+#include "tests/verification/analytic_support.hpp"
 
 using namespace gouge;
 
@@ -86,14 +87,7 @@ double cantilever_error(const std::string& plane, double nu) {
   auto sim = test::load_sim("verification/cantilever.toml",
                             {"model.plane=" + plane, "material.m.poisson=" + std::to_string(nu)});
   World& w = sim->world();
-  const double bl = 1.8751;
-  const double sg = (std::cosh(bl) + std::cos(bl)) / (std::sinh(bl) + std::sin(bl));
-  auto phi = [&](double x) {
-    const double z = bl * x / L;
-    return std::cosh(z) - std::cos(z) - sg * (std::sinh(z) - std::sin(z));
-  };
-  for (std::size_t i = 0; i < w.nodes.size(); ++i)
-    w.nodes.velocity.y[i] = 1e-3 * phi(w.nodes.reference.x[i]) / phi(L);
+  test::set_first_bending_mode_velocity(w, L);
   const std::size_t tip = test::nearest_node(w, L, 0.0);
   const double y0 = w.nodes.position.y[tip];
   // Upward zero crossings of the tip deflection: the first after a full period.

@@ -8,6 +8,7 @@
 
 #include "systems/internal_force/internal_force.hpp"
 #include "tests/stability/stability_support.hpp"
+#include "tests/verification/analytic_support.hpp"
 
 using namespace gouge;
 
@@ -52,17 +53,7 @@ SpinResult spin(double turns) {
     }
     if (n % 10 != 0) return;
     ++samples;
-    for (std::size_t e = 0; e < ne; ++e) {
-      double cx = 0, cy = 0;
-      for (int k = 0; k < 3; ++k) {
-        cx += w.nodes.position.x[w.elements.node[k][e]] / 3;
-        cy += w.nodes.position.y[w.elements.node[k][e]] / 3;
-      }
-      const double rr = std::hypot(cx, cy), c = cx / rr, s = cy / rr;
-      const auto st = element_stress(w, ElementId(e));
-      srr[e] += c * c * st.xx + s * s * st.yy + 2 * c * s * st.xy;
-      stt[e] += s * s * st.xx + c * c * st.yy - 2 * c * s * st.xy;
-    }
+    test::add_polar_stresses(w, srr, stt);
   });
   r.steps = stats.steps;
   r.failure = stats.failure;

@@ -7,6 +7,7 @@
 
 #include "systems/internal_force/internal_force.hpp"
 #include "tests/support.hpp"
+#include "tests/verification/analytic_support.hpp"
 
 using namespace gouge;
 
@@ -48,17 +49,7 @@ TEST_SUITE("verification") {
       sim->step();
       if (n < avg_from) continue;
       ++samples;
-      for (std::size_t e = 0; e < ne; ++e) {
-        double cx = 0, cy = 0;
-        for (int k = 0; k < 3; ++k) {
-          cx += w.nodes.position.x[w.elements.node[k][e]] / 3;
-          cy += w.nodes.position.y[w.elements.node[k][e]] / 3;
-        }
-        const double r = std::hypot(cx, cy), c = cx / r, s = cy / r;
-        const auto st = element_stress(w, ElementId(e));
-        srr[e] += c * c * st.xx + s * s * st.yy + 2 * c * s * st.xy;
-        stt[e] += s * s * st.xx + c * c * st.yy - 2 * c * s * st.xy;
-      }
+      test::add_polar_stresses(w, srr, stt);
     }
     double num = 0, den = 0;
     const double k = rho * omega * omega / 8.0;

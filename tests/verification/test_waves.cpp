@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "tests/support.hpp"
+#include "tests/verification/analytic_support.hpp"
 
 using namespace gouge;
 
@@ -55,14 +56,7 @@ TEST_SUITE("verification") {
       auto sim = test::load_sim("verification/cantilever.toml",
                                 {"body.beam.element_size=" + std::to_string(size)});
       World& w = sim->world();
-      const double bl = 1.8751;
-      const double sg = (std::cosh(bl) + std::cos(bl)) / (std::sinh(bl) + std::sin(bl));
-      auto phi = [&](double x) {
-        const double z = bl * x / L;
-        return std::cosh(z) - std::cos(z) - sg * (std::sinh(z) - std::sin(z));
-      };
-      for (std::size_t i = 0; i < w.nodes.size(); ++i)
-        w.nodes.velocity.y[i] = 1e-3 * phi(w.nodes.reference.x[i]) / phi(L);
+      test::set_first_bending_mode_velocity(w, L);
       const std::size_t tip = test::nearest_node(w, L, 0.0);
       const double y0 = w.nodes.position.y[tip];
       // y_tip - y0 ~ A sin(omega t): its second zero crossing (downward -> upward) is one period.
