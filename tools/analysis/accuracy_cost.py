@@ -47,7 +47,8 @@ class Runner:
     """Runs `gouge run` one at a time (lock), single-threaded, and reads /meta of the result."""
     gouge: str
     out: pathlib.Path
-    lock: str = "/tmp/gouge_accuracy_cost.lock"  # shared by every study run on the machine
+    # Shared by every study run from this checkout (out/ is ignored by git).
+    lock: str = str(ROOT / "out" / "accuracy_cost.lock")
     reuse: bool = False
     timeout: float = 3600
     log: list = field(default_factory=list)
@@ -61,6 +62,7 @@ class Runner:
         if self.reuse and h5.exists() and _complete(h5, cmd):
             return h5, cmd
         h5.parent.mkdir(parents=True, exist_ok=True)
+        pathlib.Path(self.lock).parent.mkdir(parents=True, exist_ok=True)
         with open(self.lock, "w") as lk:
             fcntl.flock(lk, fcntl.LOCK_EX)
             print(shlex.join(cmd), flush=True)
