@@ -3,6 +3,7 @@
 // dissipation accumulators) stay empty unless a system that writes them is in the scene.
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -151,5 +152,17 @@ struct NodeElementAdjacency {
   std::vector<std::int32_t> offset;
   std::vector<std::int32_t> slot;
 };
+
+// Node i's force: the sum of the slot forces (sx, sy) its CSR row lists, in row order (the
+// gather pass of internal_force and contact_force).
+inline std::array<double, 2> gather_slots(const NodeElementAdjacency& csr, const double* sx,
+                                          const double* sy, std::size_t i) {
+  double fx = 0.0, fy = 0.0;
+  for (auto q = csr.offset[i]; q < csr.offset[i + 1]; ++q) {
+    fx += sx[csr.slot[q]];
+    fy += sy[csr.slot[q]];
+  }
+  return {fx, fy};
+}
 
 }  // namespace gouge

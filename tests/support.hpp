@@ -14,6 +14,15 @@
 
 namespace gouge::test {
 
+// The soft test material "m" (1000 kg/m^3, E = 1 MPa, nu = 0.3) that many scene snippets use.
+inline const std::string kSoftMaterial = R"(
+[[material]]
+name = "m"
+density = 1000
+young = 1e6
+poisson = 0.3
+)";
+
 inline std::unique_ptr<Simulation> make_sim(const std::string& toml,
                                             const std::vector<std::string>& overrides = {}) {
   return std::make_unique<Simulation>(parse_scene_text(toml, "<test>", overrides));

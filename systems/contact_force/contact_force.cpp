@@ -110,11 +110,7 @@ void ContactForce::run(const StepContext& ctx) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, w.nodes.size(), kBlock),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                        double fx = 0.0, fy = 0.0;
-                        for (auto k = csr.offset[i]; k < csr.offset[i + 1]; ++k) {
-                          fx += sx[csr.slot[k]];
-                          fy += sy[csr.slot[k]];
-                        }
+                        const auto [fx, fy] = gather_slots(csr, sx, sy, i);
                         f.x[i] = fx;
                         f.y[i] = fy;
                       }

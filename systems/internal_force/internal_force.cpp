@@ -114,11 +114,7 @@ void InternalForce::run(const StepContext& ctx) {
   const double* sy = w.elements.slot_fy.data();
   tbb::parallel_for(std::size_t{0}, node_chunks_.size(), [&](std::size_t k) {
     for (auto i = node_chunks_[k].begin; i < node_chunks_[k].end; ++i) {
-      double fx = 0.0, fy = 0.0;
-      for (auto q = adj.offset[i]; q < adj.offset[i + 1]; ++q) {
-        fx += sx[adj.slot[q]];
-        fy += sy[adj.slot[q]];
-      }
+      const auto [fx, fy] = gather_slots(adj, sx, sy, static_cast<std::size_t>(i));
       f.x[i] = fx;
       f.y[i] = fy;
     }

@@ -15,13 +15,7 @@ using namespace gouge;
 
 namespace {
 
-const std::string kMaterial = R"(
-[[material]]
-name = "m"
-density = 1000
-young = 1e6
-poisson = 0.3
-)";
+const std::string& kMaterial = test::kSoftMaterial;
 
 std::string block(const std::string& name, double x, double y, double vx,
                   const std::string& extra = "") {

@@ -16,13 +16,7 @@ using namespace gouge;
 
 namespace {
 
-const std::string kMaterial = R"(
-[[material]]
-name = "m"
-density = 1000
-young = 1e6
-poisson = 0.3
-)";
+const std::string& kMaterial = test::kSoftMaterial;
 
 std::string rectangle(const std::string& kind, const std::string& extra = "") {
   return "[[body]]\nname = \"r\"\nmaterial = \"m\"\nkind = \"" + kind +
