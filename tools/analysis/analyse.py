@@ -141,7 +141,7 @@ def numbers(a):
     P, V, E = v.get("P"), v.get("V"), v.get("E")
     half_v = 0.5 * V if V else None
     row = {
-        "run": run.name, "file": run.path,
+        "run": run.name, "file": run.path, "seed": run.seed,
         "P_kPa": _num(P, u.KPA), "V_mm_per_ms": _num(V, u.MM_PER_MS), "E_MPa": _num(E, u.MPA),
         "P_source": run.param_sources.get("P"), "V_source": run.param_sources.get("V"),
         "E_source": run.param_sources.get("E"),
@@ -155,7 +155,9 @@ def numbers(a):
     drops = v["drops"]
     fit = a.slip_fit
     row.update({
+        "window_ms": _num(a.t[-1] - a.t[0], u.MS),
         "slips": len(a.slips),
+        "slips_per_10ms": _num(10 * len(a.slips) / ((a.t[-1] - a.t[0]) * u.MS)) if a.t[-1] > a.t[0] else None,
         "drop_mean": _num(drops.mean()) if drops.size else None,
         "drop_max": _num(drops.max()) if drops.size else None,
         "sticks": len(a.sticks), "sticks_between_slips": v["bounded"],
@@ -175,6 +177,8 @@ def numbers(a):
         "vc_min_mm_per_ms": _num(s.vc_min, u.MM_PER_MS),
         "vc_slip_count": v["vc_count"],
         "vc_slip_fraction": _num(v["vc_count"] / v["vc_total"]) if v["vc_total"] else None,
+        "vc_median_mm_per_ms": _num(np.median(a.vc_slip), u.MM_PER_MS) if a.vc_slip.size else None,
+        "vc_p90_mm_per_ms": _num(np.quantile(a.vc_slip, 0.9), u.MM_PER_MS) if a.vc_slip.size else None,
         "vc_max_mm_per_ms": _num(v["vc_max"], u.MM_PER_MS),
         "vc_max_over_V": _num(v["vc_max"] / V) if V else None,
         "vx_upper_max_mm_per_ms": _num(v["vx_max"]["upper"], u.MM_PER_MS),

@@ -65,6 +65,26 @@ def _label(a, key):
     return a.run.name if key == "all" else param_label(a, key)
 
 
+def _by_point(members, key):
+    """The members pooled by their value of `key` (seeds of one point together), in order:
+    [(label, [analyses])]; the label counts the runs when there are several."""
+    pools = {}
+    for a in members:
+        v = a.values.get(key) if key != "all" else a.run.name
+        k = float(f"{v:.9g}") if isinstance(v, float) else v
+        pools.setdefault(k, []).append(a)
+    out = []
+    for runs in pools.values():
+        label = _label(runs[0], key)
+        out.append((label + (f" ({len(runs)} runs)" if len(runs) > 1 else ""), runs))
+    return out
+
+
+def _pooled_vc(runs, scale=lambda a: 1.0):
+    parts = [a.vc_slip * u.MM_PER_MS * scale(a) for a in runs if a.vc_slip is not None and a.vc_slip.size]
+    return np.concatenate(parts) if parts else np.zeros(0)
+
+
 def _stick_window(a):
     """The longest stick (bounded ones first) as a sample range, or None."""
     if not a.sticks:
@@ -188,10 +208,11 @@ def fig4(analyses, path, vc_min):
     fig, axes = _panels(len(gs))
     for ax, (key, members) in zip(axes, gs):
         any_curve = False
-        for a in members:
-            if a.vc_slip is not None and a.vc_slip.size:
-                x, p = ss.ccdf(a.vc_slip * u.MM_PER_MS)
-                ax.loglog(x, p, lw=1, label=_label(a, key))
+        for label, runs in _by_point(members, key):
+            vc = _pooled_vc(runs)
+            if vc.size:
+                x, p = ss.ccdf(np.sort(vc))
+                ax.loglog(x, p, lw=1, label=label)
                 any_curve = True
         if not any_curve:
             _empty(ax, f"no couple strength >= {vc_min * u.MM_PER_MS:g} mm/ms")
@@ -209,15 +230,17 @@ def fig5(analyses, path):
     fig, axes = _panels(len(gs))
     for ax, (key, members) in zip(axes, gs):
         any_point = False
-        for a in members:
-            if not a.slips:
+        for label, runs in _by_point(members, key):
+            runs = [a for a in runs if a.slips]
+            if not runs:
                 continue
-            x = a.slip_vc * u.MM_PER_MS
-            y = np.array([s.drop for s in a.slips])
-            pts = ax.plot(x, y, "o", ms=3, label=_label(a, key))
-            if a.slip_fit:
+            x = np.concatenate([a.slip_vc * u.MM_PER_MS for a in runs])
+            y = np.array([s.drop for a in runs for s in a.slips])
+            pts = ax.plot(x, y, "o", ms=3, label=label)
+            fit = ss.linear_fit(x, y)
+            if fit:
                 xs = np.array([x.min(), x.max()])
-                ax.plot(xs, a.slip_fit[0] / u.MM_PER_MS * xs + a.slip_fit[1], color=pts[0].get_color(), lw=1)
+                ax.plot(xs, fit[0] * xs + fit[1], color=pts[0].get_color(), lw=1)
             any_point = True
         if not any_point:
             _empty(ax, "no slips found")
@@ -229,24 +252,48 @@ def fig5(analyses, path):
     return _save(fig, path)
 
 
-def _versus(analyses, path, value, ylabel, fig_name):
-    """One value per run against the group's parameter (categorical by run when no group)."""
+def _versus(analyses, path, value, ylabel, fig_name, loglog=False):
+    """One value per run against the group's parameter (categorical by run when no group).
+    Where a point has several runs (seeds), each run is a grey dot and the point's mean a black
+    one with the runs' standard deviation as its bar. With `loglog`, the power law fitted over
+    all runs (tools.analysis.ensemble.power_fit) is drawn and its exponent given."""
+    from tools.analysis.ensemble import power_fit
     gs = groups(analyses)
     fig, axes = _panels(len(gs), 4.5, 3.8)
     for ax, (key, members) in zip(axes, gs):
-        ys = [value(a) for a in members]
+        pools = _by_point(members, key)
         if key == "all":
-            xs = np.arange(len(members))
-            ax.set_xticks(xs, [a.run.name for a in members], rotation=30, fontsize=7)
+            xs = list(range(len(pools)))
+            ax.set_xticks(xs, [label for label, _ in pools], rotation=30, fontsize=7)
         else:
             name, unit, scale = PARAM[key]
-            xs = [a.values[key] * scale for a in members]
+            xs = [runs[0].values[key] * scale for _, runs in pools]
             ax.set_xlabel(f"{name} ({unit})")
-            if key in ("V", "E"):
+            if key in ("V", "E") or loglog:
                 ax.set_xscale("log")
-        ok = [(x, y) for x, y in zip(xs, ys) if y is not None and math.isfinite(y)]
-        if ok:
-            ax.plot(*zip(*ok), "o-", color="k", ms=5)
+        means, every = [], []
+        for x, (_, runs) in zip(xs, pools):
+            ys = [y for y in (value(a) for a in runs) if y is not None and math.isfinite(y)]
+            every += [(x, y) for y in ys]
+            if ys:
+                means.append((x, float(np.mean(ys)), float(np.std(ys, ddof=1)) if len(ys) > 1 else 0.0))
+        if means:
+            if len(every) > len(means):
+                ax.plot(*zip(*every), "o", color="0.6", ms=3, label="runs")
+            mx, my, ms = zip(*means)
+            ax.errorbar(mx, my, yerr=ms, fmt="o-" if not loglog else "o", color="k", ms=5, capsize=3,
+                        label="mean +- std" if len(every) > len(means) else None)
+            if loglog:
+                ax.set_yscale("log")
+                pos = [(x, y) for x, y in every if x > 0 and y > 0]
+                b, se, _, _ = power_fit(*zip(*pos)) if pos and key != "all" else (None, None, 0, 0)
+                if b is not None:
+                    a0 = np.mean(np.log([y for _, y in pos])) - b * np.mean(np.log([x for x, _ in pos]))
+                    xx = np.array([min(mx), max(mx)])
+                    ax.plot(xx, np.exp(a0) * xx ** b, "--", color="tab:green", lw=1,
+                            label=f"~ {key}^({b:.2f}" + (f" +- {se:.2f})" if se else ")"))
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=7)
         else:
             _empty(ax, "not measurable")
         ax.set_ylabel(ylabel)
@@ -265,6 +312,21 @@ def fig7(analyses, path):
     return _versus(analyses, path, lambda a: a.values.get("G", math.nan) * u.MPA, "G (MPa)", "Figure 7")
 
 
+def fig_vc_trend(analyses, path):
+    """Median slip couple strength per run against the group's parameter, log-log, with the
+    power law fitted over all runs (the paper's Vc trends with P, V and E)."""
+    return _versus(analyses, path,
+                   lambda a: float(np.median(a.vc_slip)) * u.MM_PER_MS
+                   if a.vc_slip is not None and a.vc_slip.size else math.nan,
+                   "median slip Vc (mm/ms)", "Vc trend", loglog=True)
+
+
+def fig_g_trend(analyses, path):
+    """G per run against the group's parameter, log-log, with the fitted power law."""
+    return _versus(analyses, path, lambda a: a.values.get("G", math.nan) * u.MPA, "G (MPa)",
+                   "G trend", loglog=True)
+
+
 def fig8(analyses, path):
     """Figure 8: (a) CCDF of Vc / P across P, (b) CCDF of Vc sqrt(E) across E, (c) G / P
     across P. Each panel uses its parameter's group, or all runs when there is none."""
@@ -273,13 +335,14 @@ def fig8(analyses, path):
     for ax, key, scale, xlabel in ((ax_a, "P", lambda a: 1 / (a.values["P"] * u.KPA), "Vc / P (mm/ms/kPa)"),
                                    (ax_b, "E", lambda a: math.sqrt(a.values["E"] * u.MPA),
                                     "Vc sqrt(E) (mm/ms MPa^0.5)")):
-        members = gs.get(key, analyses)
+        members = [a for a in gs.get(key, analyses) if a.values.get(key) is not None]
         drawn = False
-        for a in members:
-            if a.values.get(key) is None or a.vc_slip is None or not a.vc_slip.size:
+        for label, runs in _by_point(members, key):
+            vc = _pooled_vc(runs, scale)
+            if not vc.size:
                 continue
-            x, p = ss.ccdf(a.vc_slip * u.MM_PER_MS * scale(a))
-            ax.loglog(x, p, lw=1, label=param_label(a, key))
+            x, p = ss.ccdf(np.sort(vc))
+            ax.loglog(x, p, lw=1, label=label)
             drawn = True
         if drawn:
             ax.legend(fontsize=7)
@@ -292,7 +355,11 @@ def fig8(analyses, path):
     pts = [(a.values["P"] * u.KPA, a.values.get("G", math.nan) / a.values["P"]) for a in members]
     pts = [(x, y) for x, y in pts if math.isfinite(y)]
     if pts:
-        ax_c.plot(*zip(*sorted(pts)), "o-", color="k", ms=5)
+        xs = sorted({x for x, _ in pts})
+        means = [float(np.mean([y for x2, y in pts if x2 == x])) for x in xs]
+        if len(pts) > len(xs):
+            ax_c.plot(*zip(*pts), "o", color="0.6", ms=3)
+        ax_c.plot(xs, means, "o-", color="k", ms=5)
     else:
         _empty(ax_c, "G not measurable")
     ax_c.set_xlabel("P (kPa)")

@@ -1,5 +1,8 @@
 """The paper's analysis of one or more fault runs in one command: figures (PNG), the numbers
 table (JSON and CSV, one row per run, and one per slip) and report.md showing them together.
+Runs of the same P, V and E (packing seeds) are also pooled: points.csv has each point's mean
+and spread, trends.csv the power-law exponent of each number with P, V and E across a group
+(tools/analysis/ensemble.py).
 
     tools/report RUN.h5 [RUN2.h5 ...] -o DIR [--from MS] [--margin MS] [--min-drop X] ...
 
@@ -12,7 +15,7 @@ import math
 import os
 import sys
 
-from tools.analysis import figures
+from tools.analysis import ensemble, figures
 from tools.analysis import units as u
 from tools.analysis.analyse import SLIP_COLUMNS, Settings, analyse, numbers, slip_rows
 from tools.analysis.runfile import InputError, load_run
@@ -94,7 +97,50 @@ def write_csv(path, rows, cols=None):
                         for k in cols})
 
 
-def markdown(rows, slips, per_run, shared, settings_text):
+POINT_SUMMARY = [("slips / 10 ms", "slips_per_10ms"), ("Vu'/(V/2)", "Vu_mode_over_half_V"),
+                 ("Vl'/(V/2)", "Vl_mode_over_half_V"), ("dVs mm/ms", "dVs_mm_per_ms"),
+                 ("G MPa", "G_MPa"), ("median Vc mm/ms", "vc_median_mm_per_ms"),
+                 ("max Vc / V", "vc_max_over_V")]
+
+
+def _pm(row, key):
+    m, sd, n = row.get(f"{key}_mean"), row.get(f"{key}_std"), row.get(f"{key}_n", 0)
+    if m is None:
+        return "n/a"
+    return f"{m:.3g} +- {sd:.2g} ({n})" if sd is not None else f"{m:.3g} ({n})"
+
+
+def ensemble_markdown(points, trends):
+    """report.md's sections on runs pooled by point and on trends; empty when every point has
+    one run and there is no parameter group."""
+    lines = []
+    if any(p["runs"] > 1 for p in points):
+        lines += ["## Points (runs of the same P, V, E pooled)", "",
+                  "Mean +- sample standard deviation over the point's runs (in brackets: runs with "
+                  "a value). All columns: `points.csv`.", "",
+                  "| P kPa | V mm/ms | E MPa | runs | seeds | window ms | slips | "
+                  + " | ".join(h for h, _ in POINT_SUMMARY) + " |",
+                  "|" + "---|" * (7 + len(POINT_SUMMARY))]
+        for p in points:
+            lines.append(f"| {p['P_kPa']:g} | {p['V_mm_per_ms']:g} | {p['E_MPa']:g} | {p['runs']} | "
+                         f"{p['seeds']} | {p['window_ms_total']:.4g} | {p['slips_total']} | "
+                         + " | ".join(_pm(p, k) for _, k in POINT_SUMMARY) + " |")
+        lines.append("")
+    if trends:
+        lines += ["## Trends across the parameter groups", "",
+                  "value ~ parameter^b, b fitted over every run of the group (log-log least "
+                  "squares), +- its standard error; *rises* / *falls* only when |b| > 2 se. "
+                  "All rows: `trends.csv`.", "",
+                  "| group | fixed (P kPa, V mm/ms, E MPa without the group's) | value | b | se | runs | points | verdict |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for t in trends:
+            lines.append(f"| {t['group']} | {t['fixed']} | {t['value']} | {_fmt(t['exponent'])} | "
+                         f"{_fmt(t['exponent_se'])} | {t['runs']} | {t['points']} | {t['verdict']} |")
+        lines.append("")
+    return lines
+
+
+def markdown(rows, slips, per_run, shared, settings_text, extra=()):
     lines = ["# gouge analysis report", "",
              f"The analysis of Gao et al., *Plate motion in sheared granular fault system* "
              f"(PHYSICS.md section 6) for {len(rows)} run{'s' if len(rows) != 1 else ''}. "
@@ -117,6 +163,7 @@ def markdown(rows, slips, per_run, shared, settings_text):
     notes = [(r["run"], r.get("notes")) for r in rows if r.get("notes")]
     if notes:
         lines += ["### Notes", ""] + [f"- **{n}**: {t}" for n, t in notes] + [""]
+    lines += list(extra)
     lines += ["## Figures across runs", ""]
     for title, png in shared:
         lines += [f"### {title}", "", f"![{title}]({png})", ""]
@@ -198,22 +245,29 @@ def run_report(a):
               ("Figure 5: friction drop vs couple strength", figures.fig5(analyses, os.path.join(out, "fig5.png"))),
               ("Figure 6b-d: dVs", figures.fig6b(analyses, os.path.join(out, "fig6b.png"))),
               ("Figure 7: effective shear modulus G", figures.fig7(analyses, os.path.join(out, "fig7.png"))),
-              ("Figure 8: scaling", figures.fig8(analyses, os.path.join(out, "fig8.png")))]
+              ("Figure 8: scaling", figures.fig8(analyses, os.path.join(out, "fig8.png"))),
+              ("Trend of the median slip couple strength", figures.fig_vc_trend(analyses, os.path.join(out, "trend_vc.png"))),
+              ("Trend of G", figures.fig_g_trend(analyses, os.path.join(out, "trend_G.png")))]
     shared = [(t, os.path.basename(p)) for t, p in shared]
     rows = [numbers(an) for an in analyses]
     slips = [r for an in analyses for r in slip_rows(an)]
+    points, trends = ensemble.point_rows(rows), ensemble.trend_rows(rows)
     settings_json = {"window_from_ms": a.t_from, "window_to_ms": a.t_to, "margin_ms": a.margin,
                      "min_drop": a.min_drop, "merge_gap": a.merge_gap, "vc_min_mm_per_ms": a.vc_min,
                      "stick_trim": a.stick_trim, "interface": a.interface}
     with open(os.path.join(out, "numbers.json"), "w") as f:
-        json.dump(_clean({"settings": settings_json, "runs": rows, "slips": slips}), f, indent=1)
+        json.dump(_clean({"settings": settings_json, "runs": rows, "slips": slips,
+                          "points": points, "trends": trends}), f, indent=1)
         f.write("\n")
     write_csv(os.path.join(out, "numbers.csv"), rows)
     write_csv(os.path.join(out, "slips.csv"), slips, SLIP_COLUMNS)
+    write_csv(os.path.join(out, "points.csv"), points)
+    write_csv(os.path.join(out, "trends.csv"), trends,
+              ["group", "fixed", "value", "exponent", "exponent_se", "runs", "points", "verdict"])
     text = (f"window from {'%g ms' % a.t_from if a.t_from is not None else f'the start of shearing + {a.margin:g} ms'}, "
             f"slips: drops of {a.interface} mu >= {a.min_drop:g}, couple strengths >= {a.vc_min:g} mm/ms")
     with open(os.path.join(out, "report.md"), "w") as f:
-        f.write(markdown(rows, slips, per_run, shared, text) + "\n")
+        f.write(markdown(rows, slips, per_run, shared, text, ensemble_markdown(points, trends)) + "\n")
     print(os.path.join(out, "report.md"))
     return 0
 

@@ -13,7 +13,7 @@ import numpy as np
 from tools.analysis.units import quantity
 
 # Defaults of the [fault] generator (scenarios/README.md), used when a scene leaves them out.
-FAULT_DEFAULTS = {"normal_load": "28 kPa", "shear_velocity": "5e-4 mm/ms", "shear_start": "40 ms",
+FAULT_DEFAULTS = {"normal_load": "28 kPa", "shear_velocity": "5e-4 mm/ms", "shear_start": "40 ms", "seed": 1,
                   "plate_material": "plate"}
 
 # What the report needs, with the units the engine writes.
@@ -44,6 +44,7 @@ class Run:
     scene: dict = field(default_factory=dict)   # scene TOML with the run's --set overrides
     params: dict = field(default_factory=dict)  # "P", "V", "E" -> SI value or None
     param_sources: dict = field(default_factory=dict)
+    seed: int = None                    # fault.seed (packing), 1 when the scene leaves it out
     notes: list = field(default_factory=list)
 
 
@@ -205,6 +206,10 @@ def load_run(path, interface="upper", required=REPORT_DATASETS, name=None):
             run.notes.append(f"/meta/scene does not parse as TOML ({e})")
     overrides = set_overrides(str(meta.get("command_line", "")))
     apply_overrides(run.scene, overrides)
+    fault = run.scene.get("fault")
+    if isinstance(fault, dict):
+        seed = fault.get("seed", FAULT_DEFAULTS["seed"])
+        run.seed = seed if isinstance(seed, int) else None
     try:
         run.params, run.param_sources = scene_params(run.scene, [k for k, _ in overrides])
     except ValueError as e:

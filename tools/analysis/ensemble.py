@@ -1,0 +1,137 @@
+"""Several runs of one point (the same P, V and E, different packing seeds) taken together.
+
+A single short run of a granular fault is one sample of a chaotic system (docs/accuracy-cost.md:
+two runs 1 % apart in dt differ as much as any two settings). So the report also gives, per
+point, the mean and spread of each run's numbers, and per parameter group the trend of a number
+with the parameter as a power law: the least-squares slope b of log(value) against
+log(parameter) over every run of the group (each run one sample), with its standard error.
+
+    value ~ parameter^b,   b +- se(b) from the residuals of the fit (n - 2 degrees of freedom)
+
+A trend is called "rises" or "falls" only when |b| > 2 se(b); otherwise "flat within 2 se".
+"""
+import math
+
+import numpy as np
+
+# The per-run numbers (tools.analysis.analyse.numbers keys) summarised per point.
+POINT_VALUES = ("slips_per_10ms", "drop_mean", "stick_dmu_dt_per_ms", "Vu_mode_over_half_V",
+                "Vl_mode_over_half_V", "dVs_mm_per_ms", "H_mm", "G_MPa", "G_over_P",
+                "vc_median_mm_per_ms", "vc_p90_mm_per_ms", "vc_max_mm_per_ms", "vc_max_over_V")
+
+# The numbers whose trend with P, V and E the paper states (PHYSICS.md section 6).
+TREND_VALUES = ("vc_median_mm_per_ms", "vc_p90_mm_per_ms", "vc_max_mm_per_ms", "G_MPa",
+                "dVs_mm_per_ms", "slips_per_10ms")
+
+PARAMS = (("P", "P_kPa"), ("V", "V_mm_per_ms"), ("E", "E_MPa"))
+
+
+def _key(row):
+    vals = [row.get(k) for _, k in PARAMS]
+    if any(v is None for v in vals):
+        return None
+    return tuple(float(f"{v:.9g}") for v in vals)
+
+
+def points(rows):
+    """Point (P kPa, V mm/ms, E MPa) -> the rows of its runs, in the order given. Rows without
+    all three parameters or with an empty window are left out."""
+    out = {}
+    for r in rows:
+        k = _key(r)
+        if k is not None and r.get("samples", 0) >= 2:
+            out.setdefault(k, []).append(r)
+    return out
+
+
+def _finite(xs):
+    return [float(x) for x in xs if x is not None and math.isfinite(float(x))]
+
+
+def summary(xs):
+    """(mean, sample standard deviation, count) of the finite values; std None below 2."""
+    xs = _finite(xs)
+    if not xs:
+        return None, None, 0
+    mean = float(np.mean(xs))
+    std = float(np.std(xs, ddof=1)) if len(xs) > 1 else None
+    return mean, std, len(xs)
+
+
+def point_rows(rows):
+    """One row per point: its runs and seeds, total window, and for each of POINT_VALUES the
+    mean, standard deviation and count over its runs (`KEY_mean`, `KEY_std`, `KEY_n`)."""
+    out = []
+    for (P, V, E), members in points(rows).items():
+        row = {"P_kPa": P, "V_mm_per_ms": V, "E_MPa": E, "runs": len(members),
+               "names": " ".join(str(r["run"]) for r in members),
+               "seeds": " ".join(str(r.get("seed", "?")) for r in members),
+               "window_ms_total": sum(_finite(r.get("window_ms") for r in members)),
+               "slips_total": sum(int(r.get("slips") or 0) for r in members)}
+        for k in POINT_VALUES:
+            row[f"{k}_mean"], row[f"{k}_std"], row[f"{k}_n"] = summary(r.get(k) for r in members)
+        out.append(row)
+    return out
+
+
+def power_fit(x, y):
+    """Least-squares fit of log y = a + b log x over the pairs with x, y > 0.
+    Returns (b, se(b), n pairs, distinct x); b None with fewer than 2 distinct x, se None
+    below 3 pairs."""
+    pairs = [(float(a), float(b)) for a, b in zip(x, y)
+             if a is not None and b is not None and float(a) > 0 and float(b) > 0
+             and math.isfinite(float(a)) and math.isfinite(float(b))]
+    n, distinct = len(pairs), len({p[0] for p in pairs})
+    if distinct < 2:
+        return None, None, n, distinct
+    lx = np.log([p[0] for p in pairs])
+    ly = np.log([p[1] for p in pairs])
+    dx = lx - lx.mean()
+    sxx = float(dx @ dx)
+    b = float(dx @ (ly - ly.mean())) / sxx
+    if n < 3:
+        return b, None, n, distinct
+    resid = ly - ly.mean() - b * dx
+    se = math.sqrt(float(resid @ resid) / (n - 2) / sxx)
+    return b, se, n, distinct
+
+
+def verdict(b, se):
+    if b is None:
+        return "not measurable"
+    if se is None:
+        return "no error estimate"
+    if b - 2 * se > 0:
+        return "rises"
+    if b + 2 * se < 0:
+        return "falls"
+    return "flat within 2 se"
+
+
+def groups(rows):
+    """The parameter groups among the runs: (parameter, its rows key, rows) for each set of
+    runs sharing the other two parameters with at least two distinct values of this one."""
+    out = []
+    for name, col in PARAMS:
+        others = [c for _, c in PARAMS if c != col]
+        clusters = {}
+        for k, members in points(rows).items():
+            sub = tuple(k[i] for i, (_, c) in enumerate(PARAMS) if c in others)
+            clusters.setdefault(sub, []).extend(members)
+        for sub, members in clusters.items():
+            if len({m[col] for m in members}) > 1:
+                out.append((name, col, sub, members))
+    return out
+
+
+def trend_rows(rows, values=TREND_VALUES):
+    """One row per (group, value): the power-law exponent b of the value with the group's
+    parameter over all its runs, se(b), the runs and points used, and the verdict."""
+    out = []
+    for name, col, sub, members in groups(rows):
+        for v in values:
+            b, se, n, distinct = power_fit([m[col] for m in members], [m.get(v) for m in members])
+            out.append({"group": name, "fixed": " ".join(f"{x:g}" for x in sub), "value": v,
+                        "exponent": b, "exponent_se": se, "runs": n, "points": distinct,
+                        "verdict": verdict(b, se)})
+    return out
