@@ -131,7 +131,8 @@ def trend_rows(rows, values=TREND_VALUES):
     for name, col, sub, members in groups(rows):
         for v in values:
             b, se, n, distinct = power_fit([m[col] for m in members], [m.get(v) for m in members])
-            out.append({"group": name, "fixed": " ".join(f"{x:g}" for x in sub), "value": v,
+            fixed = ", ".join(f"{n} = {x:g}" for (n, c), x in zip([q for q in PARAMS if q[1] != col], sub))
+            out.append({"group": name, "fixed": fixed, "value": v,
                         "exponent": b, "exponent_se": se, "runs": n, "points": distinct,
                         "verdict": verdict(b, se)})
     return out

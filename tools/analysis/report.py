@@ -131,7 +131,7 @@ def ensemble_markdown(points, trends):
                   "value ~ parameter^b, b fitted over every run of the group (log-log least "
                   "squares), +- its standard error; *rises* / *falls* only when |b| > 2 se. "
                   "All rows: `trends.csv`.", "",
-                  "| group | fixed (P kPa, V mm/ms, E MPa without the group's) | value | b | se | runs | points | verdict |",
+                  "| group | the others (kPa, mm/ms, MPa) | value | b | se | runs | points | verdict |",
                   "|---|---|---|---|---|---|---|---|"]
         for t in trends:
             lines.append(f"| {t['group']} | {t['fixed']} | {t['value']} | {_fmt(t['exponent'])} | "
