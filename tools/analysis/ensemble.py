@@ -9,6 +9,15 @@ log(parameter) over every run of the group (each run one sample), with its stand
     value ~ parameter^b,   b +- se(b) from the residuals of the fit (n - 2 degrees of freedom)
 
 A trend is called "rises" or "falls" only when |b| > 2 se(b); otherwise "flat within 2 se".
+
+The paper's findings as exponents (its abstract and section 4.3): the slip couple strengths are
+proportional to P (b = 1, Figure 8a), not distinctly changed by V (b = 0), inversely
+proportional to sqrt(E) (b = -0.5, Figure 8b); G is proportional to P (b = 1, Figure 8c) and
+changes little with V and E (b = 0: under 10 % over x10 in V, about +10 % over x80 in E). A
+trend is compared with the paper's exponent b_p (`compare`):
+- "agrees": |b - b_p| <= 2 se and 2 se <= 0.5, the spacing of the paper's claims (0, +-0.5, 1);
+- "differs": |b - b_p| > 2 se;
+- "not yet measurable": |b - b_p| <= 2 se but 2 se > 0.5, too wide to tell the claims apart.
 """
 import math
 
@@ -24,6 +33,16 @@ TREND_VALUES = ("vc_median_mm_per_ms", "vc_p90_mm_per_ms", "vc_max_mm_per_ms", "
                 "dVs_mm_per_ms", "slips_per_10ms")
 
 PARAMS = (("P", "P_kPa"), ("V", "V_mm_per_ms"), ("E", "E_MPa"))
+
+# (group, value) -> (the paper's exponent, what the paper says).
+_VC = ("vc_median_mm_per_ms", "vc_p90_mm_per_ms", "vc_max_mm_per_ms")
+PAPER = {**{("P", v): (1.0, "slip velocities proportional to P (Figure 8a)") for v in _VC},
+         **{("V", v): (0.0, "no distinct influence of V on slip velocities (Figure 4b)") for v in _VC},
+         **{("E", v): (-0.5, "slip velocities ~ 1/sqrt(E) (Figure 8b)") for v in _VC},
+         ("P", "G_MPa"): (1.0, "G proportional to P (Figure 8c)"),
+         ("V", "G_MPa"): (0.0, "G changes under 10 % over x10 in V"),
+         ("E", "G_MPa"): (0.0, "G rises about 10 % over x80 in E")}
+RESOLUTION = 0.5   # the spacing of the paper's exponents: 2 se must be below it to tell them apart
 
 
 def _key(row):
@@ -108,6 +127,15 @@ def verdict(b, se):
     return "flat within 2 se"
 
 
+def compare(b, se, b_paper):
+    """Our exponent b +- se against the paper's b_paper (module docstring)."""
+    if b is None or se is None:
+        return "not measurable"
+    if abs(b - b_paper) > 2 * se:
+        return "differs"
+    return "agrees" if 2 * se <= RESOLUTION else "not yet measurable"
+
+
 def groups(rows):
     """The parameter groups among the runs: (parameter, its rows key, rows) for each set of
     runs sharing the other two parameters with at least two distinct values of this one."""
@@ -132,7 +160,11 @@ def trend_rows(rows, values=TREND_VALUES):
         for v in values:
             b, se, n, distinct = power_fit([m[col] for m in members], [m.get(v) for m in members])
             fixed = ", ".join(f"{n} = {x:g}" for (n, c), x in zip([q for q in PARAMS if q[1] != col], sub))
+            paper = PAPER.get((name, v))
             out.append({"group": name, "fixed": fixed, "value": v,
                         "exponent": b, "exponent_se": se, "runs": n, "points": distinct,
-                        "verdict": verdict(b, se)})
+                        "verdict": verdict(b, se),
+                        "paper_exponent": paper[0] if paper else None,
+                        "paper": paper[1] if paper else None,
+                        "against_paper": compare(b, se, paper[0]) if paper else None})
     return out

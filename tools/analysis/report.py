@@ -131,11 +131,15 @@ def ensemble_markdown(points, trends):
                   "value ~ parameter^b, b fitted over every run of the group (log-log least "
                   "squares), +- its standard error; *rises* / *falls* only when |b| > 2 se. "
                   "All rows: `trends.csv`.", "",
-                  "| group | the others (kPa, mm/ms, MPa) | value | b | se | runs | points | verdict |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "The paper's exponent and the comparison rule: tools/analysis/ensemble.py (agrees: "
+                  "within 2 se, with 2 se <= 0.5; differs: more than 2 se away; not yet measurable: "
+                  "2 se > 0.5).", "",
+                  "| group | the others (kPa, mm/ms, MPa) | value | b | se | runs | points | verdict | paper's b | against the paper |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
         for t in trends:
             lines.append(f"| {t['group']} | {t['fixed']} | {t['value']} | {_fmt(t['exponent'])} | "
-                         f"{_fmt(t['exponent_se'])} | {t['runs']} | {t['points']} | {t['verdict']} |")
+                         f"{_fmt(t['exponent_se'])} | {t['runs']} | {t['points']} | {t['verdict']} | "
+                         f"{_fmt(t['paper_exponent'])} | {_fmt(t['against_paper'])} |")
         lines.append("")
     return lines
 
@@ -263,7 +267,8 @@ def run_report(a):
     write_csv(os.path.join(out, "slips.csv"), slips, SLIP_COLUMNS)
     write_csv(os.path.join(out, "points.csv"), points)
     write_csv(os.path.join(out, "trends.csv"), trends,
-              ["group", "fixed", "value", "exponent", "exponent_se", "runs", "points", "verdict"])
+              ["group", "fixed", "value", "exponent", "exponent_se", "runs", "points", "verdict",
+               "paper_exponent", "against_paper", "paper"])
     text = (f"window from {'%g ms' % a.t_from if a.t_from is not None else f'the start of shearing + {a.margin:g} ms'}, "
             f"slips: drops of {a.interface} mu >= {a.min_drop:g}, couple strengths >= {a.vc_min:g} mm/ms")
     with open(os.path.join(out, "report.md"), "w") as f:

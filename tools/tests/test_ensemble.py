@@ -62,6 +62,14 @@ class PowerFit(unittest.TestCase):
         self.assertEqual(ensemble.verdict(None, None), "not measurable")
         self.assertEqual(ensemble.verdict(1.0, None), "no error estimate")
 
+    def test_against_the_paper(self):
+        self.assertEqual(ensemble.compare(0.9, 0.2, 1.0), "agrees")
+        self.assertEqual(ensemble.compare(0.4, 0.2, 1.0), "differs")
+        self.assertEqual(ensemble.compare(0.4, 0.4, 1.0), "not yet measurable")
+        self.assertEqual(ensemble.compare(-0.6, 0.04, -0.5), "differs")
+        self.assertEqual(ensemble.compare(None, None, 0.0), "not measurable")
+        self.assertEqual(ensemble.PAPER[("E", "vc_p90_mm_per_ms")][0], -0.5)
+
 
 def row(name, P, seed, G, V=0.05, E=5.0):
     return {"run": name, "seed": seed, "P_kPa": P, "V_mm_per_ms": V, "E_MPa": E, "samples": 100,
@@ -149,6 +157,7 @@ class ReportWithSeeds(unittest.TestCase):
         self.assertEqual((t["runs"], t["points"]), (6, 3))
         self.assertAlmostEqual(t["exponent"], 1.0, delta=0.12)
         self.assertEqual(t["verdict"], "rises")
+        self.assertEqual((t["paper_exponent"], t["against_paper"]), (1.0, "agrees"))
         # dVs was built the same at every P: flat.
         d = [r for r in self.numbers["trends"] if r["group"] == "P" and r["value"] == "dVs_mm_per_ms"][0]
         self.assertLess(abs(d["exponent"]), 0.12)
