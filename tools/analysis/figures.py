@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from tools.analysis import stickslip as ss  # noqa: E402
@@ -285,6 +286,10 @@ def _versus(analyses, path, value, ylabel, fig_name, loglog=False):
                         label="mean +- std" if len(every) > len(means) else None)
             if loglog:
                 ax.set_yscale("log")
+                for axis in (ax.xaxis, ax.yaxis):   # ticks at 1, 2, 5 x 10^n, plain numbers
+                    axis.set_major_locator(matplotlib.ticker.LogLocator(10, subs=(1.0, 2.0, 5.0)))
+                    axis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+                    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
                 pos = [(x, y) for x, y in every if x > 0 and y > 0]
                 b, se, _, _ = power_fit(*zip(*pos)) if pos and key != "all" else (None, None, 0, 0)
                 if b is not None:
