@@ -55,6 +55,8 @@ struct ContactPairs {
 struct ContactState {
   double buffer = 0;                 // detection buffer, m (scene value)
   double margin = 0;                 // margin of the last detection: max(buffer, 4 v_max dt)
+  double detection_speed = 0;        // largest node speed at the last detection, m/s
+  bool keeps_slip = false;           // pairs carry friction state (ContactSearch sets it)
   std::vector<double> ref_x, ref_y;  // node positions at the last detection
   Step detections = 0;
   Step late_detections = 0;          // pairs found already overlapping (a missed contact)

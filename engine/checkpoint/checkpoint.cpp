@@ -132,6 +132,7 @@ void visit_world_state(W& w, V& v) {
   v.scalar("energy/sampled_step", e.sampled_step);
   auto& c = w.contact;
   v.scalar("contact/margin", c.margin);
+  v.scalar("contact/detection_speed", c.detection_speed);
   v.fixed("contact/ref_x", c.ref_x);
   v.fixed("contact/ref_y", c.ref_y);
   v.scalar("contact/detections", c.detections);
@@ -616,7 +617,9 @@ void read_checkpoint(const std::string& path, const CheckpointHeader& expected, 
   // The contact pairs must index the world (a corrupt file must not send a kernel off bounds).
   auto& p = world.pairs;
   const std::size_t np = p.a.size();
-  if (p.b.size() != np || p.slip.size() != np || p.law.size() != np || p.interface.size() != np ||
+  // The slip column is empty when the search keeps no friction state (frictionless contact).
+  if (p.b.size() != np || p.slip.size() != (world.contact.keeps_slip ? np : 0) ||
+      p.law.size() != np || p.interface.size() != np ||
       p.b_side.size() != np || p.node_slots.slot.size() != 6 * np)
     r.bad("its contact pair columns have different lengths");
   const auto ne = static_cast<std::int64_t>(world.elements.size());

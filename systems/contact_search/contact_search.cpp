@@ -45,6 +45,7 @@ ContactSearch::ContactSearch(World& world, Step check_every, bool friction_state
     element_body_[e] = world_.bodies.kind[el.body[e].index()] == BodyKind::Fixed ? fixed_id
                                                                                 : el.body[e].value;
   world_.nodes.channel(ForceChannel::Contact).resize(world_.nodes.size());
+  world_.contact.keeps_slip = friction_state_;
   detect(0);
 }
 
@@ -61,7 +62,7 @@ void ContactSearch::run(const StepContext& ctx) {
   const auto& c = world_.contact;
   // Checked every k steps, a node may move k - 1 steps past the threshold before the next check:
   // the threshold leaves room for that at the speed of the last detection.
-  const double lag = static_cast<double>(check_every_ - 1) * ctx.dt * vmax_;
+  const double lag = static_cast<double>(check_every_ - 1) * ctx.dt * c.detection_speed;
   if (max_displacement_since(p.x, p.y, c.ref_x, c.ref_y) > 0.5 * c.margin - lag) detect(ctx.step);
 }
 
@@ -91,7 +92,7 @@ void ContactSearch::detect(Step step) {
     vmax = std::max(vmax, std::hypot(vel.x[i], vel.y[i]));
   w.contact.margin =
       std::max(w.contact.buffer, 4.0 * static_cast<double>(check_every_) * vmax * w.clock.dt);
-  vmax_ = vmax;
+  w.contact.detection_speed = vmax;
   SearchInput in{pos.x, pos.y, el.node[0], el.node[1], el.node[2], element_body_, candidates_,
                  w.contact.margin};
   find_pairs(in, scratch_, found_);

@@ -30,7 +30,6 @@ class ContactSearch final : public System {
   World& world_;
   Step check_every_ = 1;
   bool friction_state_ = true;
-  double vmax_ = 0;  // largest node speed at the last detection, m/s
   std::vector<std::int32_t> candidates_;  // contact-capable elements, ascending
   std::vector<std::int32_t> element_body_;
   SearchScratch scratch_;

@@ -127,6 +127,52 @@ TEST_SUITE("checkpoint") {
           test::meta_double(split.string(), "worst_balance_error"));
   }
 
+  TEST_CASE("frictionless discs pushed apart with contact checks every 4 steps stopped and resumed are bitwise identical") {
+    // Two discs start at rest overlapping by 0.1 mm and are pushed apart to about 400 m/s. With
+    // contact.check_every > 1 the detection threshold leaves room for the steps between checks
+    // at the largest node speed of the last detection: state of the run, kept in the checkpoint
+    // (it was the search's private member, and a resumed run took the speed of the first
+    // detection, 0, and re-detected at other steps). Frictionless contact keeps no slip column,
+    // and its checkpoints were refused ("contact pair columns have different lengths").
+    test::TempDir tmp("ckpt_check_every");
+    const SceneSpec spec = parse_scene_file(
+        std::string(GOUGE_SOURCE_DIR) + "/scenarios/verification/discs_impact.toml",
+        {"body.left.center=[\"-4.95 mm\", 0]", "body.right.center=[\"4.95 mm\", 0]",
+         "run.end_time=\"8 us\"", "contact.check_every=4", "output.series_every=1"});
+    RunOptions opt;
+    opt.progress = false;
+    const fs::path whole = tmp.path / "whole.h5", split = tmp.path / "split.h5";
+    Step n = 0, detections = 0;
+    double speed = 0;
+    {
+      Simulation sim(spec);
+      n = sim.planned_steps();
+      opt.output_path = whole.string();
+      sim.run(opt);
+      detections = sim.world().contact.detections;
+    }
+    {
+      Simulation sim(spec);
+      opt.output_path = split.string();
+      opt.stop_after = (3 * n) / 4;
+      sim.run(opt);
+      speed = sim.world().contact.detection_speed;
+    }
+    MESSAGE(n << " steps, " << detections << " detections; speed at the last detection before the "
+              "stop " << speed << " m/s");
+    CHECK(detections > 3);
+    CHECK(speed > 100.0);
+    {
+      Simulation sim(spec);
+      opt.stop_after.reset();
+      opt.resume_from = (tmp.path / "split.checkpoint.h5").string();
+      const RunSummary s = sim.run(opt);
+      CHECK(s.steps == n);
+      CHECK(sim.world().contact.detections == detections);
+    }
+    check_identical(whole, split);
+  }
+
   TEST_CASE("staged scene with per-stage rates stopped in each stage and resumed twice is bitwise identical") {
     test::TempDir tmp("ckpt_staged");
     const SceneSpec spec = parse_scene_file(
