@@ -270,7 +270,7 @@ def _versus(analyses, path, value, ylabel, fig_name, loglog=False):
             name, unit, scale = PARAM[key]
             xs = [runs[0].values[key] * scale for _, runs in pools]
             ax.set_xlabel(f"{name} ({unit})")
-            if key in ("V", "E") or loglog:
+            if key in ("V", "E"):
                 ax.set_xscale("log")
         means, every = [], []
         for x, (_, runs) in zip(xs, pools):
@@ -284,7 +284,8 @@ def _versus(analyses, path, value, ylabel, fig_name, loglog=False):
             mx, my, ms = zip(*means)
             ax.errorbar(mx, my, yerr=ms, fmt="o-" if not loglog else "o", color="k", ms=5, capsize=3,
                         label="mean +- std" if len(every) > len(means) else None)
-            if loglog:
+            if loglog and any(y > 0 for y in my) and all(x > 0 for x in mx):
+                ax.set_xscale("log")
                 ax.set_yscale("log")
                 for axis in (ax.xaxis, ax.yaxis):   # ticks at 1, 2, 5 x 10^n, plain numbers
                     axis.set_major_locator(matplotlib.ticker.LogLocator(10, subs=(1.0, 2.0, 5.0)))
