@@ -120,7 +120,7 @@ void ContactForce::run(const StepContext& ctx) {
 double total_contact_energy(const World& w) {
   // The tangential springs exist only where friction runs (effects.friction off keeps no slip
   // state, whatever the laws' coefficients say).
-  const bool springs = w.pairs.slip.size() == w.pairs.size();
+  const bool springs = w.contact.keeps_slip;
   return block_sum<1>(w.pairs.size(), [&](std::size_t begin, std::size_t end) {
     double sum = 0.0;
     contact::PairInput in{};

@@ -32,7 +32,7 @@ std::vector<std::int32_t> contact_capable_elements(const World& w) {
 }
 
 ContactSearch::ContactSearch(World& world, Step check_every, bool friction_state)
-    : world_(world), check_every_(std::max<Step>(1, check_every)), friction_state_(friction_state) {
+    : world_(world), check_every_(std::max<Step>(1, check_every)) {
   const auto& el = world_.elements;
   candidates_ = contact_capable_elements(world_);
   // Search ids: the body, except that all fixed bodies share one (the first fixed body's), so
@@ -45,7 +45,7 @@ ContactSearch::ContactSearch(World& world, Step check_every, bool friction_state
     element_body_[e] = world_.bodies.kind[el.body[e].index()] == BodyKind::Fixed ? fixed_id
                                                                                 : el.body[e].value;
   world_.nodes.channel(ForceChannel::Contact).resize(world_.nodes.size());
-  world_.contact.keeps_slip = friction_state_;
+  world_.contact.keeps_slip = friction_state;
   detect(0);
 }
 
@@ -101,7 +101,8 @@ void ContactSearch::detect(Step step) {
   const std::size_t n = found_.size();
   next.a.resize(n);
   next.b.resize(n);
-  next.slip.resize(friction_state_ ? n : 0);
+  const bool keeps_slip = w.contact.keeps_slip;
+  next.slip.resize(keeps_slip ? n : 0);
   next.law.resize(n);
   next.interface.resize(n);
   next.b_side.resize(n);
@@ -113,7 +114,7 @@ void ContactSearch::detect(Step step) {
     next.b[i] = b;
     while (j < old.size() && (old.a[j] < a || (old.a[j] == a && old.b[j] < b))) ++j;
     const bool kept = j < old.size() && old.a[j] == a && old.b[j] == b;
-    if (friction_state_) next.slip[i] = kept ? old.slip[j] : std::array<double, 6>{};
+    if (keeps_slip) next.slip[i] = kept ? old.slip[j] : std::array<double, 6>{};
     if (!kept && w.contact.detections > 0) {
       // A pair that is new but already overlapping was missed by the previous detection.
       contact::PairInput pin{};

@@ -29,7 +29,6 @@ class ContactSearch final : public System {
  private:
   World& world_;
   Step check_every_ = 1;
-  bool friction_state_ = true;
   std::vector<std::int32_t> candidates_;  // contact-capable elements, ascending
   std::vector<std::int32_t> element_body_;
   SearchScratch scratch_;

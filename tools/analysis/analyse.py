@@ -114,6 +114,7 @@ def analyse(run, settings=None):
     # Couple strengths (Eq. 2), their slip part (Figure 4), per-slip means (Figure 5).
     vc = ss.couple_strength(a.vx["upper"], a.vx["lower"])
     a.vc_slip = np.sort(vc[vc >= s.vc_min])
+    v["vc_median"] = float(np.median(a.vc_slip)) if a.vc_slip.size else math.nan
     a.slip_vc = ss.slip_couple(vc.mean(axis=1), a.slips)
     a.slip_fit = ss.linear_fit(a.slip_vc, drops)
 
@@ -177,7 +178,7 @@ def numbers(a):
         "vc_min_mm_per_ms": _num(s.vc_min, u.MM_PER_MS),
         "vc_slip_count": v["vc_count"],
         "vc_slip_fraction": _num(v["vc_count"] / v["vc_total"]) if v["vc_total"] else None,
-        "vc_median_mm_per_ms": _num(np.median(a.vc_slip), u.MM_PER_MS) if a.vc_slip.size else None,
+        "vc_median_mm_per_ms": _num(v["vc_median"], u.MM_PER_MS),
         "vc_p90_mm_per_ms": _num(np.quantile(a.vc_slip, 0.9), u.MM_PER_MS) if a.vc_slip.size else None,
         "vc_max_mm_per_ms": _num(v["vc_max"], u.MM_PER_MS),
         "vc_max_over_V": _num(v["vc_max"] / V) if V else None,

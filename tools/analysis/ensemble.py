@@ -95,24 +95,25 @@ def point_rows(rows):
 
 def power_fit(x, y):
     """Least-squares fit of log y = a + b log x over the pairs with x, y > 0.
-    Returns (b, se(b), n pairs, distinct x); b None with fewer than 2 distinct x, se None
-    below 3 pairs."""
+    Returns (b, se(b), n pairs, distinct x, a); b and a None with fewer than 2 distinct x, se
+    None below 3 pairs."""
     pairs = [(float(a), float(b)) for a, b in zip(x, y)
              if a is not None and b is not None and float(a) > 0 and float(b) > 0
              and math.isfinite(float(a)) and math.isfinite(float(b))]
     n, distinct = len(pairs), len({p[0] for p in pairs})
     if distinct < 2:
-        return None, None, n, distinct
+        return None, None, n, distinct, None
     lx = np.log([p[0] for p in pairs])
     ly = np.log([p[1] for p in pairs])
     dx = lx - lx.mean()
     sxx = float(dx @ dx)
     b = float(dx @ (ly - ly.mean())) / sxx
+    a = float(ly.mean() - b * lx.mean())
     if n < 3:
-        return b, None, n, distinct
+        return b, None, n, distinct, a
     resid = ly - ly.mean() - b * dx
     se = math.sqrt(float(resid @ resid) / (n - 2) / sxx)
-    return b, se, n, distinct
+    return b, se, n, distinct, a
 
 
 def verdict(b, se):
@@ -136,20 +137,31 @@ def compare(b, se, b_paper):
     return "agrees" if 2 * se <= RESOLUTION else "not yet measurable"
 
 
-def groups(rows):
-    """The parameter groups among the runs: (parameter, its rows key, rows) for each set of
-    runs sharing the other two parameters with at least two distinct values of this one."""
+def parameter_groups(items, point):
+    """The paper's parameter groups among runs (rows here, analyses in the figures): for each of
+    P, V and E, the runs that share the other two and have at least two values of this one.
+    `point(item)` gives a run's (P, V, E), rounded so that equal values compare equal, or None
+    to leave it out. Returns [(parameter, the other two values, runs in the order given)]; a
+    run can be in several groups."""
+    keyed = [(k, it) for k, it in ((point(it), it) for it in items) if k is not None]
     out = []
-    for name, col in PARAMS:
-        others = [c for _, c in PARAMS if c != col]
+    for i, (name, _) in enumerate(PARAMS):
         clusters = {}
-        for k, members in points(rows).items():
-            sub = tuple(k[i] for i, (_, c) in enumerate(PARAMS) if c in others)
-            clusters.setdefault(sub, []).extend(members)
-        for sub, members in clusters.items():
-            if len({m[col] for m in members}) > 1:
-                out.append((name, col, sub, members))
+        for k, it in keyed:
+            clusters.setdefault(k[:i] + k[i + 1:], []).append((k[i], it))
+        for fixed, members in clusters.items():
+            if len({x for x, _ in members}) > 1:
+                out.append((name, fixed, [it for _, it in members]))
     return out
+
+
+def groups(rows):
+    """parameter_groups of table rows (empty windows left out): (parameter, its rows key, the
+    other two values, rows)."""
+    cols = dict(PARAMS)
+    usable = [r for r in rows if r.get("samples", 0) >= 2]
+    return [(name, cols[name], fixed, members)
+            for name, fixed, members in parameter_groups(usable, _key)]
 
 
 def trend_rows(rows, values=TREND_VALUES):
@@ -158,7 +170,7 @@ def trend_rows(rows, values=TREND_VALUES):
     out = []
     for name, col, sub, members in groups(rows):
         for v in values:
-            b, se, n, distinct = power_fit([m[col] for m in members], [m.get(v) for m in members])
+            b, se, n, distinct, _ = power_fit([m[col] for m in members], [m.get(v) for m in members])
             fixed = ", ".join(f"{n} = {x:g}" for (n, c), x in zip([q for q in PARAMS if q[1] != col], sub))
             paper = PAPER.get((name, v))
             out.append({"group": name, "fixed": fixed, "value": v,

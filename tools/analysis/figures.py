@@ -12,6 +12,7 @@ import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from tools.analysis import stickslip as ss  # noqa: E402
+from tools.analysis.ensemble import parameter_groups, power_fit  # noqa: E402
 from tools.analysis import units as u  # noqa: E402
 
 UPPER, LOWER, GUIDE = "tab:blue", "tab:red", "tab:green"
@@ -46,19 +47,14 @@ def param_label(a, key):
 
 def groups(analyses):
     """The paper's parameter groups found among the runs: for each of P, V and E, runs that
-    share the other two and differ in it (a run can be in several). With none, one group "all"."""
-    out = []
-    for key in ("P", "V", "E"):
-        others = [k for k in ("P", "V", "E") if k != key]
-        clusters = {}
-        for a in analyses:
-            vals = [a.values.get(k) for k in ("P", "V", "E")]
-            if any(x is None for x in vals):
-                continue
-            clusters.setdefault(tuple(float(f"{a.values[k]:.9g}") for k in others), []).append(a)
-        for members in clusters.values():
-            if len({float(f"{a.values[key]:.9g}") for a in members}) > 1:
-                out.append((key, sorted(members, key=lambda a: a.values[key])))
+    share the other two and differ in it (a run can be in several), ordered by it; with none,
+    one group "all"."""
+    def point(a):
+        vals = [a.values.get(k) for k in ("P", "V", "E")]
+        return None if any(x is None for x in vals) else tuple(float(f"{x:.9g}") for x in vals)
+
+    out = [(key, sorted(members, key=lambda a: a.values[key]))
+           for key, _, members in parameter_groups(analyses, point)]
     return out or [("all", list(analyses))]
 
 
@@ -212,7 +208,7 @@ def fig4(analyses, path, vc_min):
         for label, runs in _by_point(members, key):
             vc = _pooled_vc(runs)
             if vc.size:
-                x, p = ss.ccdf(np.sort(vc))
+                x, p = ss.ccdf(vc)
                 ax.loglog(x, p, lw=1, label=label)
                 any_curve = True
         if not any_curve:
@@ -258,7 +254,6 @@ def _versus(analyses, path, value, ylabel, fig_name, loglog=False):
     Where a point has several runs (seeds), each run is a grey dot and the point's mean a black
     one with the runs' standard deviation as its bar. With `loglog`, the power law fitted over
     all runs (tools.analysis.ensemble.power_fit) is drawn and its exponent given."""
-    from tools.analysis.ensemble import power_fit
     gs = groups(analyses)
     fig, axes = _panels(len(gs), 4.5, 3.8)
     for ax, (key, members) in zip(axes, gs):
@@ -291,10 +286,8 @@ def _versus(analyses, path, value, ylabel, fig_name, loglog=False):
                     axis.set_major_locator(matplotlib.ticker.LogLocator(10, subs=(1.0, 2.0, 5.0)))
                     axis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
                     axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-                pos = [(x, y) for x, y in every if x > 0 and y > 0]
-                b, se, _, _ = power_fit(*zip(*pos)) if pos and key != "all" else (None, None, 0, 0)
+                b, se, _, _, a0 = power_fit(*zip(*every))
                 if b is not None:
-                    a0 = np.mean(np.log([y for _, y in pos])) - b * np.mean(np.log([x for x, _ in pos]))
                     xx = np.array([min(mx), max(mx)])
                     ax.plot(xx, np.exp(a0) * xx ** b, "--", color="tab:green", lw=1,
                             label=f"~ {key}^({b:.2f}" + (f" +- {se:.2f})" if se else ")"))
@@ -321,9 +314,7 @@ def fig7(analyses, path):
 def fig_vc_trend(analyses, path):
     """Median slip couple strength per run against the group's parameter, log-log, with the
     power law fitted over all runs (the paper's Vc trends with P, V and E)."""
-    return _versus(analyses, path,
-                   lambda a: float(np.median(a.vc_slip)) * u.MM_PER_MS
-                   if a.vc_slip is not None and a.vc_slip.size else math.nan,
+    return _versus(analyses, path, lambda a: a.values.get("vc_median", math.nan) * u.MM_PER_MS,
                    "median slip Vc (mm/ms)", "Vc trend", loglog=True)
 
 
@@ -347,7 +338,7 @@ def fig8(analyses, path):
             vc = _pooled_vc(runs, scale)
             if not vc.size:
                 continue
-            x, p = ss.ccdf(np.sort(vc))
+            x, p = ss.ccdf(vc)
             ax.loglog(x, p, lw=1, label=label)
             drawn = True
         if drawn:

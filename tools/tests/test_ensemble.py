@@ -24,8 +24,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 class PowerFit(unittest.TestCase):
     def test_exact_power_law(self):
         x = [12, 20, 28, 36, 44]
-        b, se, n, distinct = ensemble.power_fit(x, [3.0 * v ** 0.5 for v in x])
+        b, se, n, distinct, a = ensemble.power_fit(x, [3.0 * v ** 0.5 for v in x])
         self.assertAlmostEqual(b, 0.5, delta=1e-12)
+        self.assertAlmostEqual(a, math.log(3.0), delta=1e-12)
         self.assertLess(se, 1e-12)
         self.assertEqual((n, distinct), (5, 5))
 
@@ -42,14 +43,14 @@ class PowerFit(unittest.TestCase):
         inside, ses = 0, []
         for _ in range(1000):
             y = x ** -0.5 * np.exp(rng.normal(0, 0.2, x.size))
-            b, se, n, _ = ensemble.power_fit(x, y)
+            b, se, n, _, _ = ensemble.power_fit(x, y)
             inside += abs(b + 0.5) < 2 * se
             ses.append(se)
         self.assertAlmostEqual(inside / 1000, 0.927, delta=0.025)
         self.assertAlmostEqual(np.mean(ses) / se_true, 0.975, delta=0.05)
 
     def test_unusable_values_are_left_out(self):
-        b, se, n, distinct = ensemble.power_fit([1, 2, 4, 8, 3], [1, 2, None, float("nan"), -1])
+        b, se, n, distinct, _ = ensemble.power_fit([1, 2, 4, 8, 3], [1, 2, None, float("nan"), -1])
         self.assertEqual((n, distinct), (2, 2))
         self.assertAlmostEqual(b, 1.0, delta=1e-12)
         self.assertIsNone(se)   # two pairs: no residual left for an error
