@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 import h5py
 import numpy as np
 
+from tools.analysis.runfile import finished_run
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent.parent
 VERIFICATION = ROOT / "scenarios/verification"
 
@@ -78,17 +80,7 @@ class Runner:
 
 def _complete(h5, cmd):
     """A results file of a finished run made by this command line."""
-    try:
-        with h5py.File(h5, "r") as f:
-            m = f["meta"].attrs
-            # gouge stores its argv joined by spaces, unquoted
-            return "wall_seconds" in m and _text(m["command_line"]) == " ".join(cmd)
-    except (OSError, KeyError):
-        return False
-
-
-def _text(x):
-    return x.decode() if isinstance(x, bytes) else str(x)
+    return finished_run(h5, " ".join(cmd))
 
 
 def cost(h5):

@@ -217,6 +217,20 @@ def load_run(path, interface="upper", required=REPORT_DATASETS, name=None):
     return run
 
 
+def finished_run(path, command_line=None):
+    """Whether `path` is the results file of a run that ended, not one stopped by a signal or
+    --stop-after: /meta `wall_seconds` is written only then (README "Output"). With
+    `command_line`, also that the run was made by it (gouge stores its argv joined by spaces).
+    False for a missing or unreadable file."""
+    try:
+        with h5py.File(path, "r") as f:
+            m = f["meta"].attrs
+            return "wall_seconds" in m and (command_line is None
+                                            or _decode(m["command_line"]) == command_line)
+    except (OSError, KeyError):
+        return False
+
+
 def stage_begins(run):
     """Stage name -> start time (s) from /meta (`stage_begin_NAME`; written when a run ends)."""
     return {k[len("stage_begin_"):]: float(v) for k, v in run.meta.items()
