@@ -46,10 +46,16 @@ add_library(gouge_components STATIC ${GOUGE_COMPONENT_SOURCES})
 target_include_directories(gouge_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gouge_components PUBLIC gouge_options)
 
+# physics: the kernels and world-level rules below the systems (CST, contact potential and
+# friction, stable-step rules, grid search, rigid motion); systems and the engine use it.
+file(GLOB_RECURSE GOUGE_PHYSICS_SOURCES CONFIGURE_DEPENDS physics/*.cpp)
+add_library(gouge_physics STATIC ${GOUGE_PHYSICS_SOURCES})
+target_link_libraries(gouge_physics PUBLIC gouge_components TBB::tbb)
+
 # systems: one folder per system, each declaring its reads and writes.
 file(GLOB_RECURSE GOUGE_SYSTEM_SOURCES CONFIGURE_DEPENDS systems/*.cpp)
 add_library(gouge_systems STATIC ${GOUGE_SYSTEM_SOURCES})
-target_link_libraries(gouge_systems PUBLIC gouge_components TBB::tbb)
+target_link_libraries(gouge_systems PUBLIC gouge_physics TBB::tbb)
 
 # engine: world building, step graph, scenes, meshing, output, CLI.
 file(GLOB_RECURSE GOUGE_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)

@@ -42,7 +42,7 @@ struct Interface {
 // detection. The contact systems own all of it; slots are 6 per pair: nodes of a then of b.
 struct ContactPairs {
   std::vector<std::int32_t> a, b;
-  std::vector<std::array<double, 6>> slip;  // friction state, m (see contact_kernels.hpp)
+  std::vector<std::array<double, 6>> slip;  // friction state, m (see physics/contact_potential.hpp)
   std::vector<std::int32_t> law;            // index into ContactLawTable
   std::vector<std::int16_t> interface;      // interface index, -1 none
   std::vector<std::int8_t> b_side;          // 1: element b is in the interface's group_b

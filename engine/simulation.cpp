@@ -14,90 +14,28 @@
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
 #include "engine/output/h5_output.hpp"
-#include "systems/contact_force/contact_force.hpp"
-#include "systems/contact_search/contact_search.hpp"
-#include "systems/energy/energy.hpp"
-#include "systems/guards/guards.hpp"
-#include "systems/integration/integration.hpp"
-#include "systems/internal_force/internal_force.hpp"
-#include "systems/loads/loads.hpp"
+#include "physics/world_sums.hpp"
 #include "systems/probes/probes.hpp"
-#include "systems/rigid_body/rigid_body.hpp"
 #include "systems/sensors/sensors.hpp"
 
 namespace gouge {
 
-Simulation::Simulation(const SceneSpec& spec) : spec_(spec), built_(build_scene(spec)) {
+Simulation::Simulation(const SceneSpec& spec) : Simulation(spec, Registry::standard()) {}
+
+Simulation::Simulation(const SceneSpec& spec, const Registry& registry)
+    : spec_(spec), built_(build_scene(spec)) {
   World& w = *built_.world;
-  // What the scene calls for (engine/effects.cpp), in registry order: contact_search, loads,
-  // internal_force, contact_force, rigid_force, energy, probes, sensors, rigid_motion,
-  // integration.
-  const EffectPlan plan = plan_effects(spec, built_);
+  // What the scene calls for, row by row (engine/registry.cpp), before dt: the plan decides
+  // whether the contact limit counts and whether damping runs.
+  const Plan plan = registry.plan(spec, built_);
   choices_ = plan.choices;
-  // Without contact (or with damping switched off) the step may be longer: choose it again.
-  const bool undamped = !plan.damping && any_damping(w);
-  if (!plan.damping) std::fill(w.elements.eta.begin(), w.elements.eta.end(), 0.0);
-  if ((!plan.contact && w.contact_laws.materials > 0) || undamped)
-    choose_time_step(spec, built_, plan.contact);
-  std::vector<ForceChannel> channels;
-  if (plan.contact)
-    systems_.push_back(std::make_unique<ContactSearch>(w, spec.contact.check_every, plan.friction));
-  if (plan.loads) {
-    systems_.push_back(std::make_unique<Loads>(w));
-    channels.push_back(ForceChannel::External);
+  if (!plan.facts.damping) std::fill(w.elements.eta.begin(), w.elements.eta.end(), 0.0);
+  choose_time_step(spec, built_, plan.facts.contact);
+  systems_ = registry.make(plan, w, spec, built_);
+  for (auto& s : systems_) {
+    if (auto* p = dynamic_cast<Probes*>(s.get())) probes_ = p;
+    if (auto* p = dynamic_cast<Sensors*>(s.get())) sensors_ = p;
   }
-  if (plan.internal_force) {
-    systems_.push_back(std::make_unique<InternalForce>(w, plan.damping, spec.output.energy));
-    channels.push_back(ForceChannel::Internal);
-  }
-  if (plan.contact) {
-    systems_.push_back(std::make_unique<ContactForce>(w, plan.friction));
-    channels.push_back(ForceChannel::Contact);
-  }
-  if (plan.rigid) systems_.push_back(std::make_unique<RigidForce>(w, channels));
-  if (plan.energy) systems_.push_back(std::make_unique<Energy>(w, channels));
-  if (plan.probes) {
-    auto p = std::make_unique<Probes>(w, built_.probes, channels);
-    probes_ = p.get();
-    systems_.push_back(std::move(p));
-  }
-  if (plan.sensors) {
-    auto s = std::make_unique<Sensors>(w, built_.sensors, channels);
-    sensors_ = s.get();
-    systems_.push_back(std::move(s));
-  }
-  // Guards: the current stable step of each triangle, the contact penetration cap (with
-  // contact) and the speed cap (run.max_speed).
-  if (plan.internal_force || plan.contact || spec.run.max_speed) {
-    GuardConfig g;
-    g.every = spec.run.guard_every;
-    g.max_speed = spec.run.max_speed.value_or(std::numeric_limits<double>::infinity());
-    g.max_penetration = spec.contact.max_penetration;
-    for (const DtLimit& l : built_.budget.limits)
-      if (l.kind != "contact") g.element_limit = std::min(g.element_limit, l.limit);
-      else g.contact_limit = l.limit;
-    std::ostringstream why;
-    why << "every " << g.every << " steps:";
-    if (plan.internal_force) why << " a triangle's current stable step below dt,";
-    if (plan.contact) why << " contact penetration above " << g.max_penetration << " x element altitude,";
-    if (spec.run.max_speed) why << " node speed above " << g.max_speed << " m/s,";
-    std::string reason = why.str();
-    reason.pop_back();
-    systems_.push_back(std::make_unique<Guards>(w, g));
-    choices_.push_back({"guards", true, reason});
-  } else {
-    choices_.push_back({"guards", false, "no deformable body, no contact and no run.max_speed"});
-  }
-  if (spec.run.stop_on_balance_error && !spec.output.energy)
-    throw InputError(spec.path + ": run.stop_on_balance_error needs the energy balance: set "
-                     "output.energy = true");
-  if (plan.rigid) systems_.push_back(std::make_unique<RigidMotion>(w, spec.output.energy));
-  if (plan.integration)
-    systems_.push_back(std::make_unique<Integration>(w, channels, spec.output.energy));
-  for (const auto& st : built_.stages)
-    if (st.settle && !spec.output.energy)
-      throw InputError(spec.path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
-                       "' ends when settled, which needs the kinetic energy: set output.energy = true");
   for (std::size_t e = 0; e < w.elements.size(); ++e)
     energy_floor_ += 1e-12 * (w.elements.lambda[e] + 2.0 * w.elements.mu[e]) * w.elements.area0[e];
   std::vector<System*> raw;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/effects.hpp"
+#include "engine/registry.hpp"
 #include "engine/scene/scene_builder.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/step_graph.hpp"
@@ -51,7 +51,10 @@ struct RunSummary {
 
 class Simulation {
  public:
+  // Builds the scene, plans the registry's systems (Registry::standard() by default), chooses
+  // dt once and derives the step graph. Throws InputError for a scene that cannot run.
   explicit Simulation(const SceneSpec& spec);
+  Simulation(const SceneSpec& spec, const Registry& registry);
   ~Simulation();
 
   const SceneSpec& spec() const { return spec_; }

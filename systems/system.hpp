@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "components/ids.hpp"
+#include "physics/blocks.hpp"
 
 namespace gouge {
 
@@ -39,9 +40,5 @@ class System {
   // set by the run loop from the stage's output rate); the graph skips them on the others.
   virtual bool samples() const { return false; }
 };
-
-// Block size for parallel loops over nodes and elements: fixed, so per-block partial sums
-// (reduced in block order) never depend on the number of threads.
-inline constexpr std::size_t kBlock = 4096;
 
 }  // namespace gouge

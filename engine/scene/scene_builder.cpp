@@ -13,9 +13,10 @@
 #include "engine/mesh/mesh.hpp"
 #include "engine/mesh/mesh_mirror.hpp"
 #include "engine/mesh/mesh_order.hpp"
-#include "systems/contact_search/contact_search.hpp"
-#include "systems/internal_force/internal_force_kernels.hpp"
-#include "systems/rigid_body/rigid_body.hpp"
+#include "physics/rigid_state.hpp"
+#include "physics/sensor_location.hpp"
+#include "physics/stable_step.hpp"
+#include "physics/world_queries.hpp"
 
 namespace gouge {
 
@@ -180,32 +181,21 @@ DtBudget compute_dt_budget(const World& w, bool contact) {
     if (zeta > 0) damped = true;
     take(damp, cst::critical_step(r, c, zeta), e, mat.name, h, c, zeta);
   }
-  // Contact limit (PHYSICS.md section 4: "about h sqrt(rho / p)"). An edge of length L at depth
-  // d in a target triangle of altitude h feels f = p L 3 d / h (phi = 3 d / h); on a lumped
-  // boundary mass rho L h / 6, with the reduced mass of two such bodies, omega^2 = 36 p / (rho
-  // h^2), so dt = 2 / omega = h sqrt(rho / p) / 3, with the largest penalty the material meets.
-  // Rigid bodies keep the limit of their boundary triangles' own lumped masses: conservative,
-  // since a rigid body's effective mass at a contact point is far larger.
-  const auto& laws = w.contact_laws;
-  if (laws.materials > 0 && contact) {
-    std::vector<double> pmax(w.materials.size(), 0.0);
-    std::vector<std::string> partner(w.materials.size());
-    for (std::size_t i = 0; i < w.bodies.size(); ++i)
-      for (std::size_t j = 0; j < w.bodies.size(); ++j) {
-        if (i == j || w.bodies.kind[i] == BodyKind::Fixed) continue;
-        const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
-        const double pen = laws.penalty[laws.index(a, o)];
-        if (pen > pmax[a.index()]) pmax[a.index()] = pen, partner[a.index()] = w.materials[o].name;
-      }
+  // Contact limit (PHYSICS.md section 4, cst::contact_step: h sqrt(rho / p) / 3), with the
+  // largest penalty the material meets. Rigid bodies keep the limit of their boundary
+  // triangles' own lumped masses: conservative, since a rigid body's effective mass at a
+  // contact point is far larger.
+  if (w.contact_laws.materials > 0 && contact) {
+    const MaterialPenalty pmax = largest_penalty_per_material(w);
     for (const auto ei : contact_capable_elements(w)) {
       const auto e = static_cast<std::size_t>(ei);
       const Material& mat = w.materials[el.material[e]];
-      const double pen = pmax[el.material[e].index()];
+      const double pen = pmax.penalty[el.material[e].index()];
       if (!(pen > 0)) continue;
       const double h = cst::min_altitude(tri(e));
       const double before = cont.limit;
-      take(cont, h * std::sqrt(mat.density / pen) / 3.0, e,
-           mat.name + "' against '" + partner[el.material[e].index()], h,
+      take(cont, cst::contact_step(h, mat.density, pen), e,
+           mat.name + "' against '" + pmax.partner[el.material[e].index()], h,
            std::sqrt(pen / mat.density), 0.0);
       if (cont.limit < before) cont.penalty = pen;
     }
@@ -435,8 +425,6 @@ BuiltScene build_scene(const SceneSpec& scene) {
   }
 
   build_contact(spec, w);
-
-  choose_time_step(spec, out, true);
   return out;
 }
 
@@ -464,7 +452,7 @@ void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
   } else {
     bud.dt = spec.run.dt_safety * bud.limit;
   }
-  for (const auto& st : spec.stages)
+  for (const auto& st : out.stages)
     if (st.drag * bud.dt > 1.0)  // explicit drag is stable for rate dt < 2; keep a margin
       throw InputError(spec.path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
                        "': drag = " + std::to_string(st.drag) + " 1/s times dt = " +

@@ -8,8 +8,7 @@
 #include "components/world.hpp"
 #include "engine/fault/fault_scene.hpp"
 #include "engine/scene/scene_spec.hpp"
-#include "systems/probes/probes.hpp"
-#include "systems/sensors/sensors.hpp"
+#include "components/samplers.hpp"
 
 namespace gouge {
 
@@ -52,8 +51,9 @@ struct BuiltScene {
   std::vector<StageSpec> stages;  // the scene's, including those a generator added
 };
 
-// Throws InputError for anything the parser could not check: unknown sets, dt above the limit
-// (unless run.allow_unstable_dt), degenerate meshes, probes outside their body.
+// Throws InputError for anything the parser could not check: unknown sets, degenerate meshes,
+// probes outside their body. The time step is not chosen here: the engine plans its systems
+// first (engine/registry.hpp), then calls choose_time_step once.
 BuiltScene build_scene(const SceneSpec& spec);
 
 // The dt budget of a world whose element columns are filled (also used by tests): the element
@@ -61,9 +61,10 @@ BuiltScene build_scene(const SceneSpec& spec);
 DtBudget compute_dt_budget(const World& world, bool contact = true);
 
 // Sets out.budget, the world's dt and out.steps from the scene (run.dt or run.dt_safety, end
-// time or steps); `contact`: whether the contact limit counts. Throws InputError for a dt above
-// the limit or a scene without any limit and no run.dt. build_scene calls it with contact on;
-// the engine calls it again without contact when the scene's bodies can never meet.
+// time or steps); `contact`: whether the contact limit counts (the contact systems are in).
+// Throws InputError for a dt above the limit (unless run.allow_unstable_dt), a stage drag
+// unstable at that dt, or a scene without any limit and no run.dt. Called once per scene, by
+// the engine, after the registry's plan.
 void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact);
 
 }  // namespace gouge

@@ -198,7 +198,7 @@ struct FaultSpec {
 };
 
 // [effects]: each effect is "auto" (follow the scene), "on" (an error if its prerequisites are
-// missing) or "off" (left out even if the scene calls for it). See engine/effects.hpp.
+// missing) or "off" (left out even if the scene calls for it). See engine/registry.cpp.
 enum class Switch { Auto, On, Off };
 struct EffectSwitch {
   Switch value = Switch::Auto;

@@ -4,8 +4,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "systems/block_reduce.hpp"
-#include "systems/contact_force/contact_kernels.hpp"
+#include "physics/block_reduce.hpp"
+#include "physics/contact_potential.hpp"
+#include "physics/gather.hpp"
 
 namespace gouge {
 
@@ -14,26 +15,6 @@ namespace {
 // Pairs per block: fixed (so the per-block sums, added in block order, never depend on the
 // thread count) and small, since a pair costs far more than a node.
 constexpr std::size_t kPairBlock = 256;
-
-void load_pair(const World& w, std::size_t p, contact::PairInput& in) {
-  const auto& el = w.elements;
-  const auto& x = w.nodes.position;
-  const auto& v = w.nodes.velocity;
-  const auto ea = static_cast<std::size_t>(w.pairs.a[p]), eb = static_cast<std::size_t>(w.pairs.b[p]);
-  for (int k = 0; k < 3; ++k) {
-    const auto na = el.node[k][ea], nb = el.node[k][eb];
-    in.a.p[k] = {x.x[na], x.y[na]};
-    in.b.p[k] = {x.x[nb], x.y[nb]};
-    in.va[k] = {v.x[na], v.y[na]};
-    in.vb[k] = {v.x[nb], v.y[nb]};
-  }
-  in.edges_a = el.boundary[ea];
-  in.edges_b = el.boundary[eb];
-  const auto law = static_cast<std::size_t>(w.pairs.law[p]);
-  in.penalty = w.contact_laws.penalty[law];
-  in.mu = w.contact_laws.mu[law];
-  in.tangential_penalty = w.contact_laws.tangential_penalty[law];
-}
 
 template <bool kFriction>
 void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double* sums) {
@@ -115,23 +96,6 @@ void ContactForce::run(const StepContext& ctx) {
                         f.y[i] = fy;
                       }
                     });
-}
-
-double total_contact_energy(const World& w) {
-  // The tangential springs exist only where friction runs (effects.friction off keeps no slip
-  // state, whatever the laws' coefficients say).
-  const bool springs = w.contact.keeps_slip;
-  return block_sum<1>(w.pairs.size(), [&](std::size_t begin, std::size_t end) {
-    double sum = 0.0;
-    contact::PairInput in{};
-    for (std::size_t p = begin; p < end; ++p) {
-      load_pair(w, p, in);
-      sum += contact::pair_energy(in.a, in.b, in.penalty);
-      if (springs && in.mu > 0.0 && in.tangential_penalty > 0.0)
-        sum += contact::tangential_energy(w.pairs.slip[p].data(), in.tangential_penalty);
-    }
-    return std::array<double, 1>{sum};
-  })[0];
 }
 
 }  // namespace gouge

@@ -1,5 +1,5 @@
 // ContactForce: Munjiza's distributed potential contact force with Coulomb friction for every
-// candidate pair (contact_kernels.hpp), written to pair-local slots and gathered per node into
+// candidate pair (physics/contact_potential.hpp), written to pair-local slots and gathered per node into
 // node.force_contact (no atomics). Also sums the interface forces and frictional dissipation
 // in fixed block order. A frictionless scene gets the variant without friction work.
 #pragma once
@@ -23,9 +23,5 @@ class ContactForce final : public System {
   std::vector<double> block_sums_;  // per block: dissipation, then fx, fy per interface
 };
 
-// Penalty energy of all overlapping pairs at the current positions, J/m (block-ordered sum):
-// the normal penalty energy p int_S (phi_a + phi_b) dA plus the elastic energy of the
-// tangential (friction) springs in their current slip state.
-double total_contact_energy(const World& world);
 
 }  // namespace gouge

@@ -5,31 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "systems/contact_force/contact_kernels.hpp"
+#include "physics/contact_potential.hpp"
+#include "physics/world_queries.hpp"
 
 namespace gouge {
-
-bool needs_contact(const World& w) {
-  return w.bodies.size() >= 2 && w.contact_laws.materials > 0 &&
-         w.bodies.count(BodyKind::Fixed) < w.bodies.size();
-}
-
-std::vector<std::int32_t> contact_capable_elements(const World& w) {
-  const auto& el = w.elements;
-  std::vector<std::uint8_t> on_boundary(w.nodes.size(), 0);
-  for (std::size_t e = 0; e < el.size(); ++e)
-    for (int k = 0; k < 3; ++k)
-      if ((el.boundary[e] >> k) & 1u)
-        on_boundary[static_cast<std::size_t>(el.node[k][e])] =
-            on_boundary[static_cast<std::size_t>(el.node[(k + 1) % 3][e])] = 1;
-  std::vector<std::int32_t> out;
-  for (std::size_t e = 0; e < el.size(); ++e)
-    if (on_boundary[static_cast<std::size_t>(el.node[0][e])] ||
-        on_boundary[static_cast<std::size_t>(el.node[1][e])] ||
-        on_boundary[static_cast<std::size_t>(el.node[2][e])])
-      out.push_back(static_cast<std::int32_t>(e));
-  return out;
-}
 
 ContactSearch::ContactSearch(World& world, Step check_every, bool friction_state)
     : world_(world), check_every_(std::max<Step>(1, check_every)) {

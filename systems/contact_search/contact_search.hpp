@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "components/world.hpp"
-#include "systems/contact_search/contact_search_kernels.hpp"
+#include "physics/grid_search.hpp"
 #include "systems/system.hpp"
 
 namespace gouge {
@@ -36,15 +36,5 @@ class ContactSearch final : public System {
   ContactPairs next_;
 };
 
-// Elements that can touch another body, ascending: every triangle with a node on its body's
-// boundary. Those with a boundary edge carry the contact forces on that edge; those that only
-// touch the boundary at a node are targets: near a boundary node the overlap of a pressing body
-// reaches into them, and without them the forces there are missing and are not the gradient of
-// the pair energies (the balance error of a soft contact grew with the penetration).
-std::vector<std::int32_t> contact_capable_elements(const World& world);
-
-// True when the scene can have contact: two or more bodies with a contact law table, not all
-// of them fixed (engine/effects.cpp also rules out bodies that can never meet).
-bool needs_contact(const World& world);
 
 }  // namespace gouge

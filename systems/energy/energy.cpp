@@ -1,11 +1,10 @@
 // Energy: block-ordered sums over nodes and elements on sample steps only.
 #include "systems/energy/energy.hpp"
 
-#include "systems/block_reduce.hpp"
-#include "systems/chunks.hpp"
-#include "systems/contact_force/contact_force.hpp"
-#include "systems/internal_force/internal_force.hpp"
-#include "systems/rigid_body/rigid_body.hpp"
+#include "physics/block_reduce.hpp"
+#include "physics/chunks.hpp"
+#include "physics/rigid_state.hpp"
+#include "physics/world_sums.hpp"
 
 namespace gouge {
 

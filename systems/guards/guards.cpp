@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "systems/contact_search/contact_search.hpp"
-#include "systems/guards/guard_kernels.hpp"
-#include "systems/internal_force/internal_force_kernels.hpp"
+#include "physics/penetration.hpp"
+#include "physics/stable_step.hpp"
+#include "physics/world_queries.hpp"
 
 namespace gouge {
 
@@ -23,17 +23,10 @@ Guards::Guards(World& world, const GuardConfig& config)
   if (config_.every < 1) config_.every = 1;
   if (world_.elements.size() == 0) config_.element_step = false;
   if (contact_ && config_.element_step) {
-    // The largest penalty each material meets across bodies, as in the dt budget.
+    // The largest penalty each material meets, as in the dt budget (0 for a material of fixed
+    // bodies only: they never move, so their step is never at risk).
     const auto& w = world_;
-    const auto& laws = w.contact_laws;
-    std::vector<double> pmax(w.materials.size(), 0.0);
-    for (std::size_t i = 0; i < w.bodies.size(); ++i)
-      for (std::size_t j = 0; j < w.bodies.size(); ++j)
-        if (i != j) {
-          const MaterialId a = w.bodies.material[i], o = w.bodies.material[j];
-          const double pen = laws.penalty[laws.index(a, o)];
-          if (pen > pmax[a.index()]) pmax[a.index()] = pen;
-        }
+    const std::vector<double> pmax = largest_penalty_per_material(w).penalty;
     penalty_.assign(w.elements.size(), 0.0);
     for (const auto e : contact_capable_elements(w))
       penalty_[static_cast<std::size_t>(e)] =

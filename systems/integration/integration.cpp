@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "systems/chunks.hpp"
+#include "physics/chunks.hpp"
 
 namespace gouge {
 

@@ -6,16 +6,12 @@
 #include <algorithm>
 
 #include "components/adjacency.hpp"
-#include "systems/block_reduce.hpp"
-#include "systems/chunks.hpp"
+#include "physics/chunks.hpp"
+#include "physics/gather.hpp"
 
 namespace gouge {
 
 namespace {
-
-cst::Tri triangle_at(const Vec2Column& p, std::int32_t i0, std::int32_t i1, std::int32_t i2) {
-  return {p.x[i0], p.y[i0], p.x[i1], p.y[i1], p.x[i2], p.y[i2]};
-}
 
 // Elements [begin, end) write their slots from 3 * slot0 on.
 template <bool kDamped, bool kTrackDissipation>
@@ -60,13 +56,6 @@ void element_pass(World& w, std::size_t begin, std::size_t end, std::size_t slot
 }
 
 }  // namespace
-
-bool any_damping(const World& w) {
-  for (const auto& r : w.bodies.element_ranges(BodyKind::Deformable))
-    for (auto e = r.begin; e < r.end; ++e)
-      if (w.elements.eta[e] > 0.0) return true;
-  return false;
-}
 
 InternalForce::InternalForce(World& world, bool damped, bool track_dissipation)
     : world_(world), damped_(damped), track_dissipation_(track_dissipation && damped) {
@@ -119,41 +108,6 @@ void InternalForce::run(const StepContext& ctx) {
       f.y[i] = fy;
     }
   });
-}
-
-cst::Stress element_stress(const World& w, ElementId id) {
-  const auto& el = w.elements;
-  const std::size_t e = id.index();
-  const cst::Tri x = triangle_at(w.nodes.position, el.node[0][e], el.node[1][e], el.node[2][e]);
-  const cst::Inv2 r{el.inv_f0_a[e], el.inv_f0_b[e], el.inv_f0_c[e], el.inv_f0_d[e]};
-  const cst::Gradient g = cst::deformation_gradient(x, r);
-  cst::Stress s = cst::elastic_stress(g, el.mu[e], el.lambda[e]);
-  if (el.eta[e] > 0.0) {
-    const cst::Tri v =
-        triangle_at(w.nodes.velocity, el.node[0][e], el.node[1][e], el.node[2][e]);
-    const cst::Stress d = cst::rate_of_deformation(x, v);
-    s.xx += el.eta[e] * d.xx;
-    s.yy += el.eta[e] * d.yy;
-    s.xy += el.eta[e] * d.xy;
-  }
-  return s;
-}
-
-double total_strain_energy(const World& w, const std::vector<IndexRange>& given) {
-  const auto& el = w.elements;
-  const auto ranges =
-      given.empty() ? std::vector<IndexRange>{{0, static_cast<std::int32_t>(el.size())}} : given;
-  return chunk_sum<1>(chunk_ranges(ranges, kBlock), [&](std::size_t begin, std::size_t end) {
-    double sum = 0.0;
-    for (std::size_t e = begin; e < end; ++e) {
-      const cst::Tri x =
-          triangle_at(w.nodes.position, el.node[0][e], el.node[1][e], el.node[2][e]);
-      const cst::Inv2 r{el.inv_f0_a[e], el.inv_f0_b[e], el.inv_f0_c[e], el.inv_f0_d[e]};
-      const cst::Gradient g = cst::deformation_gradient(x, r);
-      if (g.j > 0.0) sum += el.area0[e] * cst::strain_energy_density(g, el.mu[e], el.lambda[e]);
-    }
-    return std::array<double, 1>{sum};
-  })[0];
 }
 
 }  // namespace gouge

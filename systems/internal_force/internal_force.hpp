@@ -3,7 +3,7 @@
 // triangles and nodes of deformable bodies are visited; rigid and fixed bodies have none.
 #pragma once
 #include "components/world.hpp"
-#include "systems/internal_force/internal_force_kernels.hpp"
+#include "physics/cst.hpp"
 #include "systems/system.hpp"
 
 namespace gouge {
@@ -35,14 +35,5 @@ class InternalForce final : public System {
   std::vector<IndexRange> node_chunks_;
 };
 
-// True when a deformable triangle has a viscous coefficient eta > 0 (a material with damping).
-bool any_damping(const World& world);
-
-// Cauchy stress of element e at the current state (for output), Pa.
-cst::Stress element_stress(const World& world, ElementId e);
-
-// Strain energy of the elements in `ranges` (all elements when empty) at the current positions,
-// J per unit thickness (deterministic block-ordered sum).
-double total_strain_energy(const World& world, const std::vector<IndexRange>& ranges = {});
 
 }  // namespace gouge

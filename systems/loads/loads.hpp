@@ -19,8 +19,5 @@ class Loads final : public System {
   World& world_;
 };
 
-inline bool needs_loads(const World& w) {
-  return w.gravity.active() || w.tractions.size() > 0 || w.drag.present;
-}
 
 }  // namespace gouge

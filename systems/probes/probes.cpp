@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "systems/rigid_body/rigid_body.hpp"
+#include "physics/rigid_state.hpp"
 
 namespace gouge {
 

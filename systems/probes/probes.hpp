@@ -5,15 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "components/samplers.hpp"
 #include "components/world.hpp"
 #include "systems/system.hpp"
 
 namespace gouge {
-
-struct ProbePoint {
-  std::string name;
-  std::int32_t node = -1;
-};
 
 class Probes final : public System {
  public:

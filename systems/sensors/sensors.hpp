@@ -7,23 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "components/samplers.hpp"
 #include "components/world.hpp"
 #include "systems/system.hpp"
 
 namespace gouge {
-
-// A named row of sensors (e.g. "upper": the tooth centres of the upper plate), written as
-// /sensors/NAME/{ux,uy,vx,vy} with one column per sensor.
-struct SensorRow {
-  std::string name;
-  std::vector<std::array<std::int32_t, 3>> nodes;  // host triangle's nodes per sensor
-  std::vector<std::array<double, 3>> weights;      // barycentric weights per sensor
-  std::vector<std::array<double, 2>> reference;    // reference position per sensor, m
-};
-
-// Appends point (x, y) to the row with its host triangle among those of body b and its
-// barycentric weights (reference configuration); false if no triangle of b contains it.
-bool locate_sensor(const World& w, BodyId b, double x, double y, SensorRow& row);
 
 class Sensors final : public System {
  public:

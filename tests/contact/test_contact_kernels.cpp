@@ -9,7 +9,7 @@
 #include <numbers>
 #include <utility>
 
-#include "systems/contact_force/contact_kernels.hpp"
+#include "physics/contact_potential.hpp"
 
 using namespace gouge::contact;
 

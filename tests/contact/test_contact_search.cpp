@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "systems/contact_search/contact_search_kernels.hpp"
+#include "physics/grid_search.hpp"
 #include "systems/system.hpp"
 
 using namespace gouge;

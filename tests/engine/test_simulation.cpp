@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "systems/internal_force/internal_force.hpp"
+#include "physics/world_sums.hpp"
 #include "engine/errors.hpp"
 #include "tests/support.hpp"
 

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "engine/errors.hpp"
+#include "physics/sensor_location.hpp"
 #include "systems/sensors/sensors.hpp"
 #include "tests/support.hpp"
 

@@ -11,7 +11,7 @@
 // stiffens without bound as J -> 0.
 #include <doctest/doctest.h>
 
-#include "systems/internal_force/internal_force_kernels.hpp"
+#include "physics/cst.hpp"
 #include "tests/stability/stability_support.hpp"
 
 using namespace gouge;

@@ -2,7 +2,7 @@
 // pressed together and released without friction or damping, over penalties from 1 to 100 x E
 // and two time steps; then a dense pack of soft particles with the soft 0.4 GPa penalty.
 //
-// What was wrong and is fixed (contact_kernels.hpp, contact_search.hpp): the contact force was
+// What was wrong and is fixed (physics/contact_potential.hpp, contact_search.hpp): the contact force was
 // not the gradient of the contact energy p int_S (phi_a + phi_b) dA when triangles deform.
 // (1) Triangles touching their body's boundary only at a node were not contact candidates, so
 // near every boundary node a pressing edge felt no force from them; (2) the boundary-integral

@@ -6,7 +6,7 @@
 #include <doctest/doctest.h>
 
 #include "engine/errors.hpp"
-#include "systems/guards/guard_kernels.hpp"
+#include "physics/penetration.hpp"
 #include "tests/stability/stability_support.hpp"
 
 using namespace gouge;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "systems/internal_force/internal_force_kernels.hpp"
+#include "physics/stable_step.hpp"
 
 using namespace gouge;
 using namespace gouge::cst;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/errors.hpp"
+#include "physics/sensor_location.hpp"
 #include "systems/sensors/sensors.hpp"
 #include "tests/support.hpp"
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "components/world.hpp"
-#include "systems/internal_force/internal_force.hpp"
+#include "physics/world_sums.hpp"
 #include "tests/support.hpp"
 
 namespace gouge::test {

@@ -5,7 +5,7 @@
 // cells, so the cost is proportional to the number of elements whatever the packing. Both assume
 // elements of similar size; for the mixed sizes of a gouge model (fine particle triangles, coarse
 // plate triangles) the elements are split into size groups in powers of two, each with its own
-// grid (a hierarchy in the spirit of Munjiza's multi-grid variants), see contact_search_kernels.cpp.
+// grid (a hierarchy in the spirit of Munjiza's multi-grid variants), see grid_search.cpp.
 //
 // Only contact-capable elements (those with a node on their body's boundary, PHYSICS.md section
 // 2; see contact_capable_elements) enter the search, and only they size the cells.

@@ -30,7 +30,7 @@
 //
 // Parallel: boxes, cells and queries run over fixed blocks of kBlock candidates (tbb); pairs go
 // to per-block vectors; the final order is a sort of the set, so it is independent of threads.
-#include "systems/contact_search/contact_search_kernels.hpp"
+#include "physics/grid_search.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -41,7 +41,7 @@
 #include <cassert>
 #include <limits>
 
-#include "systems/system.hpp"
+#include "physics/blocks.hpp"
 
 namespace gouge {
 

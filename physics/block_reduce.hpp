@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "systems/system.hpp"
+#include "physics/blocks.hpp"
 
 namespace gouge {
 

@@ -1,5 +1,5 @@
-// Effects: which systems a scene calls for, derived from what it contains and overridden by its
-// [effects] section, each with the reason it is in or out (shown by `gouge check`).
+// Contact reach: whether a scene's bodies can ever meet, the automatic rule of the contact
+// systems' row in the registry (engine/registry.cpp, which also reads effects.contact).
 #pragma once
 #include <string>
 #include <vector>
@@ -9,12 +9,8 @@
 
 namespace gouge {
 
-// One row of `gouge check`: a system and why it is in or out of the graph.
-struct SystemChoice {
-  std::string name;
-  bool active = false;
-  std::string reason;
-};
+// "1 body", "3 bodies": a count with its noun, for the reasons `gouge check` prints.
+std::string counted(std::size_t n, const char* one, const char* many);
 
 // Whether any two bodies of the built scene can ever touch during the run, and why.
 //  - fewer than two bodies, or all bodies fixed (two fixed bodies are never paired): no;
@@ -34,23 +30,5 @@ struct ContactReach {
   std::string reason;
 };
 ContactReach contact_reach(const SceneSpec& spec, const BuiltScene& built, double duration);
-
-struct EffectPlan {
-  bool contact = false;    // contact_search + contact_force
-  bool friction = false;   // frictional variant of contact_force
-  bool damping = false;    // viscous variant of internal_force
-  bool loads = false;
-  bool sensors = false;
-  bool probes = false;
-  bool energy = false;
-  bool internal_force = false;  // some body is deformable
-  bool integration = false;     // likewise (its nodes)
-  bool rigid = false;           // rigid_force + rigid_motion
-  std::vector<SystemChoice> choices;  // registry order
-};
-
-// The systems of the scene. Throws InputError for an effect forced "on" whose prerequisites are
-// missing, naming the [effects] key and what is missing.
-EffectPlan plan_effects(const SceneSpec& spec, const BuiltScene& built);
 
 }  // namespace gouge

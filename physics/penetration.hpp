@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "systems/contact_force/contact_kernels.hpp"
+#include "physics/contact_potential.hpp"
 
 namespace gouge::guard {
 

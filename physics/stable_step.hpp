@@ -1,0 +1,71 @@
+// The stable-step rules of explicit central differences, each written once: the element (P-wave)
+// limit, its lowering by viscous damping, and the contact (penalty spring) limit; for the
+// undeformed mesh (the dt budget, engine/scene/scene_builder.cpp) and for a triangle in its
+// current shape (the guards). docs/physics.md section 4.
+#pragma once
+#include <cmath>
+
+#include "physics/cst.hpp"
+
+namespace gouge::cst {
+
+// Damping ratio of a triangle's highest mode under the viscous term eta D. For the two-node
+// mode of an element of altitude h (omega = 2 c / h, lumped mass) it is zeta = eta / (rho c h);
+// with eta = 2 h xi sqrt(E rho) that is 2 xi sqrt(E / M), M = rho c^2 the P-wave modulus.
+inline double highest_mode_damping(double eta, double density, double p_wave_speed, double h) {
+  return eta / (density * p_wave_speed * h);
+}
+
+// The element rule: altitude h over the P-wave speed c, lowered by the damping ratio zeta of
+// the highest mode as for a damped oscillator (Belytschko et al., Nonlinear Finite Elements,
+// 2000, sec. 6.2): dt = (h / c) (sqrt(1 + zeta^2) - zeta).
+inline double damped_element_step(double h, double p_wave_speed, double zeta) {
+  return (h / p_wave_speed) * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+// The contact rule: dt = h sqrt(rho / p) / 3 for a target triangle of altitude h and density
+// rho (rho0 / J when deformed) under penalty p. An edge of length L at depth d in the target
+// feels f = p L 3 d / h (phi = 3 d / h); on a lumped boundary mass rho L h / 6, with the reduced
+// mass of two such bodies, omega^2 = 36 p / (rho h^2), so dt = 2 / omega.
+inline double contact_step(double h, double density, double penalty, double j = 1.0) {
+  return h * std::sqrt(density / (j * penalty)) / 3.0;
+}
+
+// Critical time step of one undeformed triangle r (the element rule at its smallest altitude).
+inline double critical_step(const Tri& r, double p_wave_speed, double zeta) {
+  return damped_element_step(min_altitude(r), p_wave_speed, zeta);
+}
+
+// Critical step of a deformed triangle, s: its current smallest altitude over the P-wave speed
+// of the law at its current state, lowered by damping like critical_step. For a stretch
+// increment de along a principal direction of B, the stress above changes by
+// (lambda/2)(J + 1/J) de (volumetric part, dJ = J de) plus (mu/J)(b + 1) de (deviatoric part,
+// b the eigenvalue of B, at most its largest), and the current density is rho0 / J, so
+// c^2 = ((lambda/2)(J^2 + 1) + mu (b_max + 1)) / rho0 (= (lambda + 2 mu) / rho0 undeformed).
+// A flattened triangle keeps roughly this speed but its altitude shrinks, and so does its
+// stable step. Returns 0 for an inverted triangle.
+inline double current_critical_step(const Tri& x, const Inv2& r, double mu, double lambda,
+                                    double eta, double density) {
+  const Gradient g = deformation_gradient(x, r);
+  if (!(g.j > 0.0)) return 0.0;
+  const double b11 = g.f11 * g.f11 + g.f12 * g.f12;
+  const double b22 = g.f21 * g.f21 + g.f22 * g.f22;
+  const double b12 = g.f11 * g.f21 + g.f12 * g.f22;
+  const double bmax = 0.5 * (b11 + b22) + std::sqrt(0.25 * (b11 - b22) * (b11 - b22) + b12 * b12);
+  const double c = std::sqrt((0.5 * lambda * (g.j * g.j + 1.0) + mu * (bmax + 1.0)) / density);
+  const double h = min_altitude(x);
+  const double zeta = highest_mode_damping(eta * g.j, density, c, h);  // current density rho0 / J
+  return damped_element_step(h, c, zeta);
+}
+
+// Contact limit of a deformed triangle as a target, s: the contact rule with its current
+// smallest altitude and current density rho0 / J. A triangle flattened to area ratio J keeps its
+// length and loses altitude, so this falls roughly as sqrt(J). Returns 0 for an inverted
+// triangle.
+inline double current_contact_step(const Tri& x, const Inv2& r, double density, double penalty) {
+  const Gradient g = deformation_gradient(x, r);
+  if (!(g.j > 0.0)) return 0.0;
+  return contact_step(min_altitude(x), density, penalty, g.j);
+}
+
+}  // namespace gouge::cst
