@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "components/ids.hpp"
+#include "components/resources.hpp"
 
 namespace gouge {
 
@@ -25,7 +26,7 @@ struct Vec2Column {
 enum class ForceChannel : std::uint8_t { Internal = 0, External = 1, Contact = 2 };
 inline constexpr std::size_t kForceChannelCount = 3;
 inline constexpr std::array<const char*, kForceChannelCount> kForceChannelResource = {
-    "node.force_internal", "node.force_external", "node.force_contact"};
+    res::node_force_internal, res::node_force_external, res::node_force_contact};
 
 // Constraint flags: bit 0 = x velocity prescribed, bit 1 = y velocity prescribed.
 inline constexpr std::uint8_t kFixX = 1;

@@ -8,6 +8,9 @@
 #include <chrono>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+
+#include "components/resources.hpp"
 
 namespace gouge {
 
@@ -52,6 +55,24 @@ std::vector<std::pair<int, int>> derive_edges(const std::vector<GraphNodeSpec>& 
   return edges;
 }
 
+void check_access(const std::vector<GraphNodeSpec>& nodes) {
+  for (const auto& n : nodes)
+    for (const auto* list : {&n.access.reads, &n.access.writes})
+      for (const auto& r : *list) {
+        if (res::find(r)) continue;
+        std::string known;
+        for (const auto& k : res::kCatalogue) known += (known.empty() ? "" : ", ") + std::string(k.name);
+        throw std::logic_error("system '" + n.name + "' declares " + (list == &n.access.reads ? "a read" : "a write") +
+                               " of '" + r + "', which is not a resource of components/resources.hpp (" +
+                               known + ")");
+      }
+  for (const auto& n : nodes)
+    for (const auto& r : n.access.writes)
+      if (res::find(r)->immutable)
+        throw std::logic_error("system '" + n.name + "' declares a write of '" + r +
+                               "', which components/resources.hpp lists as immutable during a step");
+}
+
 std::string to_dot(const std::vector<GraphNodeSpec>& nodes) {
   std::ostringstream out;
   out << "digraph step {\n  rankdir=LR;\n  node [shape=box, fontname=\"monospace\"];\n";
@@ -85,6 +106,7 @@ struct StepGraph::Impl {
 StepGraph::StepGraph(std::vector<System*> systems) : impl_(std::make_unique<Impl>()) {
   std::vector<GraphNodeSpec> specs;
   for (auto* s : systems) specs.push_back({std::string(s->name()), s->access()});
+  check_access(specs);
   edges_ = derive_edges(specs);
   std::vector<bool> has_pred(systems.size(), false);
   for (const auto& [i, j] : edges_) has_pred[j] = true;

@@ -19,6 +19,11 @@ struct GraphNodeSpec {
 // i reads, or both write the same resource. Transitively implied edges are dropped.
 std::vector<std::pair<int, int>> derive_edges(const std::vector<GraphNodeSpec>& nodes);
 
+// Throws std::logic_error naming the system and the name for a resource a system declares that
+// is not in the catalogue (components/resources.hpp): a misspelt name would otherwise drop an
+// edge silently, a data race no test would see. StepGraph calls it.
+void check_access(const std::vector<GraphNodeSpec>& nodes);
+
 // The graph in Graphviz dot, with each edge labelled by the resources that cause it.
 std::string to_dot(const std::vector<GraphNodeSpec>& nodes);
 

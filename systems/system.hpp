@@ -11,11 +11,12 @@
 
 namespace gouge {
 
-// Resources are column names ("node.position", "element.force_slots", "energy.totals").
+// Resources are the column groups of components/resources.hpp (res::node_position, ...); the
+// step graph refuses a name that is not in that catalogue. A system declares every column it
+// reads during run(), the immutable ones included, and every column it writes.
 struct Access {
   std::vector<std::string> reads;
   std::vector<std::string> writes;
-  bool structural = false;  // may change store sizes (contact pair rebuilds); none yet
 };
 
 struct StepContext {

@@ -1,6 +1,8 @@
 // ContactForce: pair pass (kernels, slots, per-block sums), then node gather pass.
 #include "systems/contact_force/contact_force.hpp"
 
+#include "components/resources.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -57,9 +59,10 @@ ContactForce::ContactForce(World& world, bool friction) : world_(world), frictio
 
 Access ContactForce::access() const {
   Access a;
-  a.reads = {"node.position", "node.velocity", "contact.pairs"};
-  a.writes = {"node.force_contact", "contact.slots", "contact.totals"};
-  if (friction_) a.writes.push_back("contact.slip");
+  a.reads = {res::node_position, res::node_velocity, res::contact_pairs, res::element_topology,
+             res::element_boundary, res::contact_laws};
+  a.writes = {res::node_force_contact, res::contact_slots, res::contact_totals};
+  if (friction_) a.writes.push_back(res::contact_slip);
   return a;
 }
 

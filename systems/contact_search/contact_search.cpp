@@ -2,6 +2,8 @@
 // list (both sorted by (a, b)) to carry friction state, CSR of pair slots per node.
 #include "systems/contact_search/contact_search.hpp"
 
+#include "components/resources.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -30,9 +32,11 @@ ContactSearch::ContactSearch(World& world, Step check_every, bool friction_state
 
 Access ContactSearch::access() const {
   Access a;
-  a.reads = {"node.position", "element.boundary"};
-  a.writes = {"contact.pairs"};
-  a.structural = true;
+  // The velocity sets the search margin at a detection; the old pairs' slip is carried over to
+  // the new list, whose node CSR of pair slots is rebuilt here.
+  a.reads = {res::node_position, res::node_velocity, res::element_topology, res::element_boundary,
+             res::contact_laws};
+  a.writes = {res::contact_pairs, res::contact_slip, res::contact_slots, res::contact_search};
   return a;
 }
 

@@ -1,6 +1,8 @@
 // Energy: block-ordered sums over nodes and elements on sample steps only.
 #include "systems/energy/energy.hpp"
 
+#include "components/resources.hpp"
+
 #include "physics/block_reduce.hpp"
 #include "physics/chunks.hpp"
 #include "physics/rigid_state.hpp"
@@ -16,14 +18,17 @@ Energy::Energy(World& world, std::vector<ForceChannel> channels)
 
 Access Energy::access() const {
   Access a;
-  a.reads = {"node.position", "node.velocity", "node.mass", "element.reference"};
+  a.reads = {res::node_position, res::node_velocity, res::node_mass, res::element_topology,
+             res::element_reference};
   for (auto c : channels_) a.reads.push_back(kForceChannelResource[static_cast<std::size_t>(c)]);
-  if (!world_.nodes.work.empty()) a.reads.push_back("node.work");
-  if (!world_.elements.dissipated.empty()) a.reads.push_back("element.dissipated");
-  if (world_.contact_laws.materials > 0) a.reads.insert(a.reads.end(), {"contact.pairs", "contact.totals"});
-  if (world_.rigid.size() > 0) a.reads.insert(a.reads.end(), {"rigid.state", "rigid.wrench"});
-  if (world_.contact_laws.any_friction()) a.reads.push_back("contact.slip");
-  a.writes = {"energy.totals"};
+  if (!world_.nodes.work.empty()) a.reads.push_back(res::node_work);
+  if (!world_.elements.dissipated.empty()) a.reads.push_back(res::element_dissipated);
+  if (world_.contact_laws.materials > 0)
+    a.reads.insert(a.reads.end(),
+                   {res::contact_pairs, res::contact_totals, res::element_boundary, res::contact_laws});
+  if (world_.rigid.size() > 0) a.reads.insert(a.reads.end(), {res::rigid_state, res::rigid_wrench});
+  if (world_.contact_laws.any_friction()) a.reads.push_back(res::contact_slip);
+  a.writes = {res::energy_totals};
   return a;
 }
 

@@ -3,6 +3,8 @@
 // depend on the number of threads.
 #include "systems/guards/guards.hpp"
 
+#include "components/resources.hpp"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -44,9 +46,10 @@ Guards::Guards(World& world, const GuardConfig& config)
 
 Access Guards::access() const {
   Access a;
-  a.reads = {"node.position", "node.velocity", "element.reference"};
-  if (contact_) a.reads.push_back("contact.pairs");
-  a.writes = {"guard.state"};
+  a.reads = {res::node_position, res::node_velocity, res::element_topology, res::element_reference,
+             res::material_table};
+  if (contact_) a.reads.insert(a.reads.end(), {res::contact_pairs, res::element_boundary});
+  a.writes = {res::guard_state};
   return a;
 }
 

@@ -2,6 +2,8 @@
 // the prescribed components in constraint-table order.
 #include "systems/integration/integration.hpp"
 
+#include "components/resources.hpp"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -22,10 +24,10 @@ Integration::Integration(World& world, std::vector<ForceChannel> channels, bool 
 
 Access Integration::access() const {
   Access a;
-  a.reads = {"node.mass"};
+  a.reads = {res::node_mass, res::constraint_table};
   for (auto c : channels_) a.reads.push_back(kForceChannelResource[static_cast<std::size_t>(c)]);
-  a.writes = {"node.position", "node.velocity"};
-  if (track_work_) a.writes.push_back("node.work");
+  a.writes = {res::node_position, res::node_velocity};
+  if (track_work_) a.writes.push_back(res::node_work);
   return a;
 }
 

@@ -1,6 +1,8 @@
 // InternalForce: element pass (stress, slots, inversion guard), then node gather pass.
 #include "systems/internal_force/internal_force.hpp"
 
+#include "components/resources.hpp"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -77,10 +79,10 @@ InternalForce::InternalForce(World& world, bool damped, bool track_dissipation)
 
 Access InternalForce::access() const {
   Access a;
-  a.reads = {"node.position", "element.reference"};
-  if (damped_) a.reads.push_back("node.velocity");
-  a.writes = {"element.force_slots", "node.force_internal"};
-  if (track_dissipation_) a.writes.push_back("element.dissipated");
+  a.reads = {res::node_position, res::element_topology, res::element_reference, res::node_adjacency};
+  if (damped_) a.reads.push_back(res::node_velocity);
+  a.writes = {res::element_force_slots, res::node_force_internal};
+  if (track_dissipation_) a.writes.push_back(res::element_dissipated);
   return a;
 }
 

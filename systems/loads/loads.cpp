@@ -2,6 +2,8 @@
 // at a shared node is the same for any thread count).
 #include "systems/loads/loads.hpp"
 
+#include "components/resources.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -15,10 +17,10 @@ Loads::Loads(World& world) : world_(world) {
 
 Access Loads::access() const {
   Access a;
-  a.reads = {"node.mass"};
-  if (world_.tractions.size() > 0) a.reads.push_back("node.position");
-  if (world_.drag.present) a.reads.push_back("node.velocity");
-  a.writes = {"node.force_external"};
+  a.reads = {res::node_mass, res::load_table};
+  if (world_.tractions.size() > 0) a.reads.push_back(res::node_position);
+  if (world_.drag.present) a.reads.push_back(res::node_velocity);
+  a.writes = {res::node_force_external};
   return a;
 }
 

@@ -1,6 +1,8 @@
 // Probes: a handful of nodes read on sample steps; sequential, the cost is the probe count.
 #include "systems/probes/probes.hpp"
 
+#include "components/resources.hpp"
+
 #include <algorithm>
 
 #include "physics/rigid_state.hpp"
@@ -18,11 +20,11 @@ Probes::Probes(World& world, std::vector<ProbePoint> probes, std::vector<ForceCh
 
 Access Probes::access() const {
   Access a;
-  a.reads = {"node.position", "node.velocity", "node.mass"};
+  a.reads = {res::node_position, res::node_velocity, res::node_mass};
   for (auto c : channels_) a.reads.push_back(kForceChannelResource[static_cast<std::size_t>(c)]);
   if (std::any_of(rigid_.begin(), rigid_.end(), [](std::int32_t r) { return r >= 0; }))
-    a.reads.insert(a.reads.end(), {"rigid.state", "rigid.wrench"});
-  a.writes = {"probe.samples"};
+    a.reads.insert(a.reads.end(), {res::rigid_state, res::rigid_wrench});
+  a.writes = {res::probe_samples};
   return a;
 }
 

@@ -1,6 +1,8 @@
 // Rigid bodies: per-body reductions in node order (deterministic), one parallel task per body.
 #include "systems/rigid_body/rigid_body.hpp"
 
+#include "components/resources.hpp"
+
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -16,9 +18,9 @@ RigidForce::RigidForce(World& world, std::vector<ForceChannel> channels) : world
 
 Access RigidForce::access() const {
   Access a;
-  a.reads = {"node.position", "rigid.state"};
+  a.reads = {res::node_position, res::rigid_state};
   for (auto c : channels_) a.reads.push_back(kForceChannelResource[static_cast<std::size_t>(c)]);
-  a.writes = {"rigid.wrench"};
+  a.writes = {res::rigid_wrench};
   return a;
 }
 
@@ -76,11 +78,11 @@ RigidMotion::RigidMotion(World& world, bool track_work) : world_(world), track_w
 
 Access RigidMotion::access() const {
   Access a;
-  a.reads = {"rigid.wrench", "node.reference"};
-  a.writes = {"node.position", "node.velocity", "rigid.state"};
+  a.reads = {res::rigid_wrench, res::node_reference};
+  a.writes = {res::node_position, res::node_velocity, res::rigid_state};
   if (track_work_) {
-    a.reads.push_back("node.force_external");
-    a.writes.push_back("node.work");
+    a.reads.push_back(res::node_force_external);
+    a.writes.push_back(res::node_work);
   }
   return a;
 }

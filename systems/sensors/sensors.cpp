@@ -1,6 +1,8 @@
 // Sensors: barycentric interpolation of nodal displacement and synchronised velocity.
 #include "systems/sensors/sensors.hpp"
 
+#include "components/resources.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -21,11 +23,11 @@ Sensors::Sensors(World& world, std::vector<SensorRow> rows, std::vector<ForceCha
 
 Access Sensors::access() const {
   Access a;
-  a.reads = {"node.position", "node.velocity", "node.mass"};
+  a.reads = {res::node_position, res::node_velocity, res::node_mass};
   for (auto c : channels_) a.reads.push_back(kForceChannelResource[static_cast<std::size_t>(c)]);
   if (std::any_of(rigid_.begin(), rigid_.end(), [](std::int32_t r) { return r >= 0; }))
-    a.reads.insert(a.reads.end(), {"rigid.state", "rigid.wrench"});
-  a.writes = {"sensor.samples"};
+    a.reads.insert(a.reads.end(), {res::rigid_state, res::rigid_wrench});
+  a.writes = {res::sensor_samples};
   return a;
 }
 
