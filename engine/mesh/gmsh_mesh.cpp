@@ -1,11 +1,10 @@
-// Meshing through Gmsh's C++ API: the process-wide Gmsh session, the built-in shapes (with the
+// Meshing through Gmsh's C++ API (session in gmsh_session.cpp): the built-in shapes (with the
 // fault model's toothed plates), .msh reading (behind a screening pass that keeps malformed
 // files away from Gmsh 4.8's readers), and the mesh checks and transforms declared in mesh.hpp.
 #include "engine/mesh/mesh.hpp"
 
 #include <gmsh.h>
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,9 +12,7 @@
 #include <charconv>
 #include <climits>
 #include <cstdio>
-#include <clocale>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -29,8 +26,10 @@
 #include <utility>
 
 #include "engine/errors.hpp"
+#include "engine/mesh/gmsh_detail.hpp"
 
 namespace gouge {
+using namespace detail;
 namespace {
 
 namespace fs = std::filesystem;
@@ -39,143 +38,6 @@ namespace fs = std::filesystem;
 constexpr double kMaxShapeTriangles = 2e7;
 // Triangles with area at or below this times (bounding box size)^2 count as degenerate.
 constexpr double kDegenerateArea = 1e-12;
-
-// ---------------------------------------------------------------------------------------------
-// Gmsh session and error translation
-
-bool gmsh_verbose() {
-  const char* v = std::getenv("GOUGE_GMSH_VERBOSE");
-  return v != nullptr && *v != '\0' && std::strcmp(v, "0") != 0;
-}
-
-void set_option(const char* name, double value) {
-  try {
-    gmsh::option::setNumber(name, value);
-  } catch (...) {
-    throw std::runtime_error(std::string("Gmsh: cannot set option ") + name);
-  }
-}
-
-// Options that other Gmsh versions may lack: skipped when missing.
-void set_option_if_present(const char* name, double value) {
-  try {
-    gmsh::option::setNumber(name, value);
-  } catch (...) {
-    spdlog::debug("Gmsh has no option {}", name);
-  }
-}
-
-// Initialises Gmsh for one meshing call (FinalizeOnExit ends it). Not thread-safe, like Gmsh
-// itself. Gmsh is started afresh for every mesh because it keeps state across models that
-// gmsh::clear() does not reset: the same disc meshed after another model came out with node
-// coordinates one ulp apart, so results depended on what the process had meshed before.
-// gmsh::initialize raises the stack limit to unlimited and sets the C locale from the
-// environment; both are put back so that the rest of the process does not change with it.
-// Options: quiet unless GOUGE_GMSH_VERBOSE is set (and not "0"); errors thrown as exceptions
-// (General.AbortOnError = 2, never exit()); one thread and a fixed random seed so that the
-// same input gives the same mesh; no user configuration files.
-bool gmsh_ready = false;
-
-void ensure_gmsh() {
-  if (gmsh_ready) return;
-  rlimit stack{};
-  const bool have_stack = getrlimit(RLIMIT_STACK, &stack) == 0;
-  const char* loc = std::setlocale(LC_ALL, nullptr);
-  const std::string locale = loc != nullptr ? loc : "C";
-  try {
-    gmsh::initialize(0, nullptr, false);
-  } catch (...) {
-    std::setlocale(LC_ALL, locale.c_str());
-    throw std::runtime_error("Gmsh: initialisation failed");
-  }
-  std::setlocale(LC_ALL, locale.c_str());
-  if (have_stack) setrlimit(RLIMIT_STACK, &stack);
-
-  set_option("General.Terminal", gmsh_verbose() ? 1 : 0);
-  set_option("General.AbortOnError", 2);
-  set_option("General.NumThreads", 1);
-  set_option_if_present("Mesh.MaxNumThreads1D", 1);
-  set_option_if_present("Mesh.MaxNumThreads2D", 1);
-  set_option_if_present("Mesh.MaxNumThreads3D", 1);
-  set_option_if_present("Mesh.RandomSeed", 1);
-  set_option("Mesh.Algorithm", 6);  // Frontal-Delaunay
-  set_option("Mesh.ElementOrder", 1);
-  set_option("Mesh.RecombineAll", 0);
-  set_option_if_present("Mesh.MeshSizeFromCurvature", 0);
-  set_option_if_present("Mesh.MeshSizeExtendFromBoundary", 1);
-  set_option_if_present("Mesh.MeshSizeFromPoints", 1);
-  set_option_if_present("Mesh.MeshSizeFactor", 1);
-  set_option_if_present("Mesh.SwitchElementTags", 0);
-  set_option_if_present("Geometry.MatchGeomAndMesh", 0);
-  gmsh_ready = true;
-}
-
-// Holds LC_NUMERIC at "C" (Gmsh's readers use fscanf) and puts the caller's back afterwards.
-class NumericLocaleC {
- public:
-  NumericLocaleC() {
-    const char* l = std::setlocale(LC_NUMERIC, nullptr);
-    saved_ = l != nullptr ? l : "C";
-    std::setlocale(LC_NUMERIC, "C");
-  }
-  ~NumericLocaleC() { std::setlocale(LC_NUMERIC, saved_.c_str()); }
-  NumericLocaleC(const NumericLocaleC&) = delete;
-  NumericLocaleC& operator=(const NumericLocaleC&) = delete;
-
- private:
-  std::string saved_;
-};
-
-// Finalises Gmsh when leaving a call, so that no mesh and no Gmsh state outlives it.
-class FinalizeOnExit {
- public:
-  FinalizeOnExit() = default;
-  ~FinalizeOnExit() {
-    try {
-      gmsh::finalize();
-    } catch (...) {
-      spdlog::debug("Gmsh: finalising failed");
-    }
-    gmsh_ready = false;
-  }
-  FinalizeOnExit(const FinalizeOnExit&) = delete;
-  FinalizeOnExit& operator=(const FinalizeOnExit&) = delete;
-};
-
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  if (from.empty()) return s;
-  for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
-    s.replace(p, from.size(), to);
-  return s;
-}
-
-// Runs f and turns whatever Gmsh throws (Gmsh 4.8 throws std::string from Msg::Error, and lets
-// std::bad_alloc through) into InputError(context + ": " + message). Occurrences of `hide` in
-// Gmsh's message are shown as `show`.
-template <class F>
-void gmsh_call(const std::string& context, F&& f, const std::string& hide = {},
-               const std::string& show = {}) {
-  auto fail = [&](std::string msg) {
-    if (msg.empty()) gmsh::logger::getLastError(msg);
-    if (msg.empty()) msg = "unknown error";
-    throw InputError(context + ": Gmsh: " + replace_all(std::move(msg), hide, show));
-  };
-  try {
-    f();
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::string& s) {
-    fail(s);
-  } catch (const char* s) {
-    fail(s != nullptr ? s : "");
-  } catch (const std::bad_alloc&) {
-    fail("out of memory");
-  } catch (const std::exception& e) {
-    fail(e.what());
-  } catch (...) {
-    fail("");
-  }
-}
 
 // ---------------------------------------------------------------------------------------------
 // Screening of .msh files before Gmsh reads them

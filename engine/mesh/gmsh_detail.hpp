@@ -1,0 +1,84 @@
+// Internal to the Gmsh meshing sources: the Gmsh session, error translation and shared helpers.
+// Not for other callers (they use engine/mesh/mesh.hpp). Not thread-safe, like Gmsh itself.
+#pragma once
+#include <gmsh.h>
+
+#include <exception>
+#include <new>
+#include <string>
+#include <utility>
+
+#include "engine/errors.hpp"
+
+namespace gouge::detail {
+
+// ---------------------------------------------------------------------------------------------
+// Gmsh session and error translation (gmsh_session.cpp)
+
+// Sets a Gmsh option; throws std::runtime_error naming it if Gmsh refuses.
+void set_option(const char* name, double value);
+
+// Initialises Gmsh for one meshing call (FinalizeOnExit ends it). Not thread-safe, like Gmsh
+// itself. Gmsh is started afresh for every mesh because it keeps state across models that
+// gmsh::clear() does not reset: the same disc meshed after another model came out with node
+// coordinates one ulp apart, so results depended on what the process had meshed before.
+// gmsh::initialize raises the stack limit to unlimited and sets the C locale from the
+// environment; both are put back so that the rest of the process does not change with it.
+// Options: quiet unless GOUGE_GMSH_VERBOSE is set (and not "0"); errors thrown as exceptions
+// (General.AbortOnError = 2, never exit()); one thread and a fixed random seed so that the
+// same input gives the same mesh; no user configuration files.
+void ensure_gmsh();
+
+// Holds LC_NUMERIC at "C" (Gmsh's readers use fscanf) and puts the caller's back afterwards.
+class NumericLocaleC {
+ public:
+  NumericLocaleC();
+  ~NumericLocaleC();
+  NumericLocaleC(const NumericLocaleC&) = delete;
+  NumericLocaleC& operator=(const NumericLocaleC&) = delete;
+
+ private:
+  std::string saved_;
+};
+
+// Finalises Gmsh when leaving a call, so that no mesh and no Gmsh state outlives it.
+class FinalizeOnExit {
+ public:
+  FinalizeOnExit() = default;
+  ~FinalizeOnExit();
+  FinalizeOnExit(const FinalizeOnExit&) = delete;
+  FinalizeOnExit& operator=(const FinalizeOnExit&) = delete;
+};
+
+// s with every occurrence of `from` replaced by `to` (s itself if `from` is empty).
+std::string replace_all(std::string s, const std::string& from, const std::string& to);
+
+// Runs f and turns whatever Gmsh throws (Gmsh 4.8 throws std::string from Msg::Error, and lets
+// std::bad_alloc through) into InputError(context + ": " + message). Occurrences of `hide` in
+// Gmsh's message are shown as `show`.
+template <class F>
+void gmsh_call(const std::string& context, F&& f, const std::string& hide = {},
+               const std::string& show = {}) {
+  auto fail = [&](std::string msg) {
+    if (msg.empty()) gmsh::logger::getLastError(msg);
+    if (msg.empty()) msg = "unknown error";
+    throw InputError(context + ": Gmsh: " + replace_all(std::move(msg), hide, show));
+  };
+  try {
+    f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::string& s) {
+    fail(s);
+  } catch (const char* s) {
+    fail(s != nullptr ? s : "");
+  } catch (const std::bad_alloc&) {
+    fail("out of memory");
+  } catch (const std::exception& e) {
+    fail(e.what());
+  } catch (...) {
+    fail("");
+  }
+}
+
+}  // namespace gouge::detail
