@@ -3,12 +3,15 @@
 #pragma once
 #include <gmsh.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <exception>
 #include <new>
 #include <string>
 #include <utility>
 
 #include "engine/errors.hpp"
+#include "engine/mesh/mesh.hpp"
 
 namespace gouge::detail {
 
@@ -80,5 +83,33 @@ void gmsh_call(const std::string& context, F&& f, const std::string& hide = {},
     fail("");
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Mesh helpers: geometry (inline) and Gmsh's model to MeshData (mesh_extract.cpp)
+
+// Triangles with area at or below this times (bounding box size)^2 count as degenerate.
+inline constexpr double kDegenerateArea = 1e-12;
+
+// Twice the signed area of triangle (a, b, c) of m: positive if counter-clockwise.
+inline double signed_area2(const MeshData& m, std::int32_t a, std::int32_t b, std::int32_t c) {
+  return (m.x[b] - m.x[a]) * (m.y[c] - m.y[a]) - (m.x[c] - m.x[a]) * (m.y[b] - m.y[a]);
+}
+
+// The larger side of m's bounding box (0 for a mesh without nodes).
+inline double bbox_size(const MeshData& m) {
+  if (m.x.empty()) return 0;
+  const auto [x0, x1] = std::minmax_element(m.x.begin(), m.x.end());
+  const auto [y0, y1] = std::minmax_element(m.y.begin(), m.y.end());
+  return std::max(*x1 - *x0, *y1 - *y0);
+}
+
+// Reads the current Gmsh model's 3-node triangles, nodes and physical groups.
+// Nodes not used by a triangle are dropped, the rest numbered in increasing Gmsh node tag.
+// Throws InputError starting with `origin`: no triangles, a non-finite coordinate, a (near)
+// degenerate triangle, or anything else validate_mesh refuses.
+MeshData extract_model(const std::string& origin);
+
+// Meshes the current model's surfaces in 2D with target size `size` and reads the result.
+MeshData generate_and_extract(const std::string& origin, double size);
 
 }  // namespace gouge::detail
