@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <exception>
+#include <initializer_list>
 #include <new>
 #include <string>
 #include <utility>
@@ -111,5 +112,16 @@ MeshData extract_model(const std::string& origin);
 
 // Meshes the current model's surfaces in 2D with target size `size` and reads the result.
 MeshData generate_and_extract(const std::string& origin, double size);
+
+// ---------------------------------------------------------------------------------------------
+// Built-in shapes (shapes.cpp)
+
+// The origin of a shape's error messages: "shape(name=value, ...)", values to 17 digits.
+std::string shape_origin(const char* shape,
+                         std::initializer_list<std::pair<const char*, double>> args);
+
+// Throws InputError starting with `origin` unless element_size is positive and finite and an
+// area `area` meshed at that size gives at most about 2e7 triangles.
+void check_shape_size(const std::string& origin, double area, double element_size);
 
 }  // namespace gouge::detail
