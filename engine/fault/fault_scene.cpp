@@ -8,6 +8,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/fault/packing.hpp"
+#include "engine/fault/toothed_plate.hpp"
 #include "engine/mesh/mesh.hpp"
 
 namespace gouge {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "engine/fault/toothed_plate.hpp"
 #include "engine/mesh/mesh.hpp"
 
 namespace {
