@@ -1,29 +1,17 @@
-// Meshing through Gmsh's C++ API (session in gmsh_session.cpp): the built-in shapes (with the
-// fault model's toothed plates), .msh reading (behind a screening pass that keeps malformed
-// files away from Gmsh 4.8's readers), and the mesh checks and transforms declared in mesh.hpp.
+// read_msh: a .msh file read, screened (msh_screen.hpp) and handed to Gmsh as a private copy.
 #include "engine/mesh/mesh.hpp"
 
 #include <gmsh.h>
-#include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <cctype>
-#include <charconv>
-#include <climits>
-#include <cstdio>
-#include <cmath>
-#include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
+#include <ios>
 #include <iterator>
-#include <limits>
-#include <new>
-#include <numbers>
-#include <sstream>
-#include <string_view>
-#include <utility>
+#include <stdexcept>
+#include <string>
+#include <system_error>
 
 #include "engine/errors.hpp"
 #include "engine/mesh/gmsh_detail.hpp"
