@@ -51,6 +51,39 @@ void check_shape_size(const std::string& origin, double area, double element_siz
 }  // namespace detail
 
 using namespace detail;
+namespace {
+
+// Meshes, at target size element_size, the model `model` that `build` makes with Gmsh's geo
+// kernel (its points, curves and surface, geo::synchronize, then any physical groups), in a
+// Gmsh session of its own with the C numeric locale.
+template <class Build>
+MeshData mesh_geo(const std::string& origin, const char* model, double element_size,
+                  Build&& build) {
+  ensure_gmsh();
+  const NumericLocaleC locale;
+  const FinalizeOnExit clear;
+  gmsh_call(origin, [&] {
+    gmsh::clear();
+    gmsh::model::add(model);
+    build();
+  });
+  return generate_and_extract(origin, element_size);
+}
+
+// The origin of a disk shape's messages, after checking its centre and radius and the element
+// size for `fraction` (1 or 0.5) of the disk's area.
+std::string checked_disk(const char* shape, double cx, double cy, double r, double element_size,
+                         double fraction) {
+  const std::string origin =
+      shape_origin(shape, {{"cx", cx}, {"cy", cy}, {"r", r}, {"size", element_size}});
+  if (!(std::isfinite(cx) && std::isfinite(cy) && std::isfinite(r)))
+    throw InputError(origin + ": centre and radius must be finite");
+  if (!(r > 0)) throw InputError(origin + ": radius must be positive");
+  check_shape_size(origin, fraction * std::numbers::pi * r * r, element_size);
+  return origin;
+}
+
+}  // namespace
 
 MeshData mesh_rectangle(double x0, double y0, double w, double h, double element_size) {
   const std::string origin = shape_origin(
@@ -59,12 +92,7 @@ MeshData mesh_rectangle(double x0, double y0, double w, double h, double element
     throw InputError(origin + ": corner and sides must be finite");
   if (!(w > 0 && h > 0)) throw InputError(origin + ": width and height must be positive");
   check_shape_size(origin, w * h, element_size);
-  ensure_gmsh();
-  const NumericLocaleC locale;
-  const FinalizeOnExit clear;
-  gmsh_call(origin, [&] {
-    gmsh::clear();
-    gmsh::model::add("gouge_rectangle");
+  return mesh_geo(origin, "gouge_rectangle", element_size, [&] {
     namespace geo = gmsh::model::geo;
     const int p1 = geo::addPoint(x0, y0, 0, element_size);
     const int p2 = geo::addPoint(x0 + w, y0, 0, element_size);
@@ -84,22 +112,11 @@ MeshData mesh_rectangle(double x0, double y0, double w, double h, double element
       gmsh::model::setPhysicalName(1, group, name);
     }
   });
-  return generate_and_extract(origin, element_size);
 }
 
 MeshData mesh_disk(double cx, double cy, double r, double element_size) {
-  const std::string origin =
-      shape_origin("mesh_disk", {{"cx", cx}, {"cy", cy}, {"r", r}, {"size", element_size}});
-  if (!(std::isfinite(cx) && std::isfinite(cy) && std::isfinite(r)))
-    throw InputError(origin + ": centre and radius must be finite");
-  if (!(r > 0)) throw InputError(origin + ": radius must be positive");
-  check_shape_size(origin, std::numbers::pi * r * r, element_size);
-  ensure_gmsh();
-  const NumericLocaleC locale;
-  const FinalizeOnExit clear;
-  gmsh_call(origin, [&] {
-    gmsh::clear();
-    gmsh::model::add("gouge_disk");
+  const std::string origin = checked_disk("mesh_disk", cx, cy, r, element_size, 1.0);
+  return mesh_geo(origin, "gouge_disk", element_size, [&] {
     namespace geo = gmsh::model::geo;
     const int c = geo::addPoint(cx, cy, 0, element_size);
     const int e = geo::addPoint(cx + r, cy, 0, element_size);
@@ -111,22 +128,11 @@ MeshData mesh_disk(double cx, double cy, double r, double element_size) {
     geo::addPlaneSurface({loop});
     geo::synchronize();
   });
-  return generate_and_extract(origin, element_size);
 }
 
 MeshData mesh_half_disk(double cx, double cy, double r, double element_size) {
-  const std::string origin =
-      shape_origin("mesh_half_disk", {{"cx", cx}, {"cy", cy}, {"r", r}, {"size", element_size}});
-  if (!(std::isfinite(cx) && std::isfinite(cy) && std::isfinite(r)))
-    throw InputError(origin + ": centre and radius must be finite");
-  if (!(r > 0)) throw InputError(origin + ": radius must be positive");
-  check_shape_size(origin, 0.5 * std::numbers::pi * r * r, element_size);
-  ensure_gmsh();
-  const NumericLocaleC locale;
-  const FinalizeOnExit clear;
-  gmsh_call(origin, [&] {
-    gmsh::clear();
-    gmsh::model::add("gouge_half_disk");
+  const std::string origin = checked_disk("mesh_half_disk", cx, cy, r, element_size, 0.5);
+  return mesh_geo(origin, "gouge_half_disk", element_size, [&] {
     namespace geo = gmsh::model::geo;
     const int c = geo::addPoint(cx, cy, 0, element_size);
     const int s = geo::addPoint(cx, cy - r, 0, element_size);
@@ -137,7 +143,6 @@ MeshData mesh_half_disk(double cx, double cy, double r, double element_size) {
     geo::addPlaneSurface({loop});
     geo::synchronize();
   });
-  return generate_and_extract(origin, element_size);
 }
 
 }  // namespace gouge
