@@ -66,7 +66,7 @@ std::size_t index_of(const std::vector<std::string>& v, const std::string& name)
 }  // namespace
 
 TEST_SUITE("engine") {
-  TEST_CASE("the standard registry lists every system once, in step order") {
+  TEST_CASE("the standard registry lists every system once and in step order") {
     const Registry r = Registry::standard();
     std::vector<std::string> names;
     for (const auto& row : r.rows()) names.push_back(row.name);
@@ -76,7 +76,7 @@ TEST_SUITE("engine") {
     for (std::size_t k = 1; k < r.rows().size(); ++k) CHECK(r.rows()[k - 1].order < r.rows()[k].order);
   }
 
-  TEST_CASE("a toy system registered from a test file alone is planned, ordered and run every step") {
+  TEST_CASE("a toy system registered from a test file alone is planned and ordered and runs every step") {
     Registry reg = Registry::standard();
     FastestNode* toy = nullptr;
     reg.add(toy_row(&toy));
@@ -99,7 +99,7 @@ TEST_SUITE("engine") {
     CHECK(toy->fastest == doctest::Approx(0.1).epsilon(1e-9));  // the body's rigid translation
   }
 
-  TEST_CASE("a toy row that plans itself out is not made, and gouge check says why") {
+  TEST_CASE("a toy row that plans itself out is not made and gouge check says why") {
     Registry reg = Registry::standard();
     FastestNode* toy = nullptr;
     reg.add(toy_row(&toy, res::node_velocity, false));
@@ -129,7 +129,7 @@ TEST_SUITE("engine") {
     }
   }
 
-  TEST_CASE("check_access refuses unknown names and writes of immutable resources, and accepts the catalogue") {
+  TEST_CASE("check_access refuses unknown names and writes of immutable resources and accepts the catalogue") {
     CHECK_NOTHROW(check_access({{"a", {{res::node_position, res::contact_laws}, {res::node_velocity}}}}));
     CHECK_THROWS_AS(check_access({{"a", {{}, {"energy.total"}}}}), std::logic_error);
     CHECK_THROWS_WITH_AS(check_access({{"b", {{}, {res::contact_laws}}}}),
