@@ -100,7 +100,9 @@ set_tests_properties(accuracy_cost_smoke PROPERTIES LABELS "verification;python"
 option(GOUGE_FUZZ "Build the libFuzzer target gouge_fuzz_scene (needs clang)" OFF)
 if(GOUGE_FUZZ)
   add_executable(gouge_fuzz_scene tools/fuzz/fuzz_scene.cpp engine/scene/scene_parser.cpp
-                 engine/scene/units.cpp)
+                 engine/scene/toml_entry.cpp engine/scene/overrides.cpp
+                 engine/scene/read_settings.cpp engine/scene/read_bodies.cpp
+                 engine/scene/read_fault.cpp engine/scene/units.cpp)
   target_include_directories(gouge_fuzz_scene PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(gouge_fuzz_scene PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
   target_link_options(gouge_fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
