@@ -12,11 +12,13 @@
 #include <map>
 #include <optional>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
+#include "engine/scene/key_docs.hpp"
 #include "engine/scene/presets.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/simulation.hpp"
@@ -264,6 +266,12 @@ int run_main(int argc, char** argv) {
   auto* graph = app.add_subcommand("graph", "print the step graph of a scene");
   add_common(graph);
   graph->add_flag("--dot", dot, "Graphviz dot");
+  // Hidden: the scene key tables (engine/scene/scene_keys.hpp) for scenarios/README.md.
+  std::string readme;
+  bool markdown = false;
+  auto* keys = app.add_subcommand("keys", "print the scene key tables as Markdown")->group("");
+  keys->add_flag("--markdown", markdown, "print every section's table between its README markers");
+  keys->add_option("--readme", readme, "rewrite the generated key tables of this file in place");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -271,6 +279,22 @@ int run_main(int argc, char** argv) {
   }
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   try {
+    if (keys->parsed()) {
+      if (readme.empty()) {
+        std::cout << keys_markdown();
+        return kExitOk;
+      }
+      std::ifstream in(readme, std::ios::binary);
+      if (!in) throw InputError("cannot read '" + readme + "'");
+      std::ostringstream text;
+      text << in.rdbuf();
+      const std::string updated = with_key_tables(text.str());
+      if (updated == text.str()) return kExitOk;
+      std::ofstream out(readme, std::ios::binary);
+      out << updated;
+      if (!out) throw InputError("cannot write '" + readme + "'");
+      return kExitOk;
+    }
     const bool running = run->parsed() || resume->parsed();
     if (running) install_stop_handlers();
     std::optional<CheckpointHeader> from;

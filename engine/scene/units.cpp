@@ -86,26 +86,44 @@ std::string to_string(Dimension d) {
   return out.empty() ? "1" : out;
 }
 
-std::string describe(Dimension d) {
-  struct Named {
-    Dimension dim;
-    const char* what;
-    const char* example;
-  };
-  static constexpr Named kNamed[] = {
-      {kDimensionless, "a dimensionless number", "0.4"},
-      {kLength, "a length", "\"2 mm\""},
-      {kTime, "a time", "\"1e-4 ms\""},
-      {kMass, "a mass", "\"2 kg\""},
-      {kVelocity, "a velocity", "\"0.5 m/s\""},
-      {kAcceleration, "an acceleration", "\"9.81 m/s^2\""},
-      {kPressure, "a pressure", "\"2.5 MPa\""},
-      {kDensity, "a density", "\"1150 kg/m^3\""},
-      {kAngularVelocity, "an angular velocity", "\"10 rad/s\""},
-      {kForcePerLength, "a force per length", "\"1.5e3 N/m\""},
-  };
+namespace {
+
+struct Named {
+  Dimension dim;
+  const char* article;
+  const char* name;
+  const char* example;
+};
+constexpr Named kNamed[] = {
+    {kDimensionless, "a", "dimensionless number", "0.4"},
+    {kLength, "a", "length", "\"2 mm\""},
+    {kTime, "a", "time", "\"1e-4 ms\""},
+    {kMass, "a", "mass", "\"2 kg\""},
+    {kVelocity, "a", "velocity", "\"0.5 m/s\""},
+    {kAcceleration, "an", "acceleration", "\"9.81 m/s^2\""},
+    {kPressure, "a", "pressure", "\"2.5 MPa\""},
+    {kDensity, "a", "density", "\"1150 kg/m^3\""},
+    {kAngularVelocity, "an", "angular velocity", "\"10 rad/s\""},
+    {kForcePerLength, "a", "force per length", "\"1.5e3 N/m\""},
+};
+
+const Named* named(Dimension d) {
   for (const Named& n : kNamed)
-    if (n.dim == d) return std::string(n.what) + " (" + to_string(d) + ", e.g. " + n.example + ")";
+    if (n.dim == d) return &n;
+  return nullptr;
+}
+
+}  // namespace
+
+std::string dimension_name(Dimension d) {
+  const Named* n = named(d);
+  return n ? n->name : "quantity of dimension " + to_string(d);
+}
+
+std::string describe(Dimension d) {
+  if (const Named* n = named(d))
+    return std::string(n->article) + " " + n->name + " (" + to_string(d) + ", e.g. " + n->example +
+           ")";
   return "a quantity of dimension " + to_string(d);
 }
 

@@ -33,8 +33,10 @@ inline constexpr Dimension kForcePerLength{1, 0, -2};
 // "kg m^-1 s^-2"; "1" for a dimensionless quantity.
 std::string to_string(Dimension d);
 
-// What a value of this dimension is, for messages: `a pressure (kg m^-1 s^-2, e.g. "2.5 MPa")`.
+// What a value of this dimension is, for messages: `a pressure (kg m^-1 s^-2, e.g. "2.5 MPa")`;
+// and its name alone: "pressure".
 std::string describe(Dimension d);
+std::string dimension_name(Dimension d);
 
 // Parses "NUMBER [UNITS]". The number is a decimal or scientific literal, optionally directly
 // followed by the units ("5MPa"). UNITS is a product of factors separated by '*' or spaces, each
