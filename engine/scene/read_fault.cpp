@@ -12,12 +12,15 @@ void read_fault(const Entry& e, FaultSpec& f) {
     v = e.quantity(key, v);
     e.check(v > 0, key, "must be > 0");
   };
+  auto non_negative = [&](const Key& key, double& v, const char* requirement = "must be >= 0") {
+    v = e.quantity(key, v);
+    e.check(v >= 0, key, requirement);
+  };
   f.plate_size = e.pair(k["plate_size"]).value_or(f.plate_size);
   e.check(f.plate_size[0] > 0 && f.plate_size[1] > 0, k["plate_size"],
           "width and height must be > 0");
   positive(k["tooth_diameter"], f.tooth_diameter);
-  f.tooth_gap = e.quantity(k["tooth_gap"], f.tooth_gap);
-  e.check(f.tooth_gap >= 0, k["tooth_gap"], "must be >= 0");
+  non_negative(k["tooth_gap"], f.tooth_gap);
   positive(k["plate_element_teeth"], f.plate_element_teeth);
   positive(k["plate_element_far"], f.plate_element_far);
   positive(k["plate_grading"], f.plate_grading);
@@ -39,8 +42,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
   positive(k["particle_element"], f.particle_element);
   e.check(f.particle_element < 0.5 * f.particle_diameters[0], k["particle_element"],
           "must be below the small particle radius");
-  f.min_gap = e.quantity(k["min_gap"], f.min_gap);
-  e.check(f.min_gap >= 0, k["min_gap"], "must be >= 0");
+  non_negative(k["min_gap"], f.min_gap);
   if (const auto n = e.integer(k["seed"])) {
     e.check(*n >= 0, k["seed"], "must be >= 0");
     f.seed = static_cast<std::uint64_t>(*n);
@@ -50,18 +52,12 @@ void read_fault(const Entry& e, FaultSpec& f) {
           "must be >= 0 and leave sensors: 2 x sensor_margin < gouge_length");
   f.normal_load = e.quantity(k["normal_load"], f.normal_load);
   e.check(f.normal_load > 0, k["normal_load"], "must be > 0 (a compressive normal load P)");
-  f.shear_velocity = e.quantity(k["shear_velocity"], f.shear_velocity);
-  e.check(f.shear_velocity >= 0, k["shear_velocity"], "must be >= 0");
-  f.load_ramp = e.quantity(k["load_ramp"], f.load_ramp);
-  e.check(f.load_ramp >= 0, k["load_ramp"], "must be >= 0");
-  f.shear_start = e.quantity(k["shear_start"], f.shear_start);
-  e.check(f.shear_start >= 0, k["shear_start"], "must be >= 0");
-  f.shear_ramp = e.quantity(k["shear_ramp"], f.shear_ramp);
-  e.check(f.shear_ramp >= 0, k["shear_ramp"], "must be >= 0");
-  f.consolidation_drag = e.quantity(k["consolidation_drag"], f.consolidation_drag);
-  e.check(f.consolidation_drag >= 0, k["consolidation_drag"], "must be >= 0 (1/s)");
-  f.shear_drag = e.quantity(k["shear_drag"], f.shear_drag);
-  e.check(f.shear_drag >= 0, k["shear_drag"], "must be >= 0 (1/s)");
+  non_negative(k["shear_velocity"], f.shear_velocity);
+  non_negative(k["load_ramp"], f.load_ramp);
+  non_negative(k["shear_start"], f.shear_start);
+  non_negative(k["shear_ramp"], f.shear_ramp);
+  non_negative(k["consolidation_drag"], f.consolidation_drag, "must be >= 0 (1/s)");
+  non_negative(k["shear_drag"], f.shear_drag, "must be >= 0 (1/s)");
   if (e.has(k["bar_penalty"])) {
     f.bar_penalty = e.quantity(k["bar_penalty"], 0.0);
     e.check(*f.bar_penalty > 0, k["bar_penalty"], "must be > 0");
@@ -74,8 +70,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
   f.plate_material = e.string(k["plate_material"]).value_or(f.plate_material);
   f.bar_material = e.string(k["bar_material"]).value_or(f.bar_material);
   f.foam_material = e.string(k["foam_material"]).value_or(f.foam_material);
-  f.bar_friction = e.quantity(k["bar_friction"], f.bar_friction);
-  e.check(f.bar_friction >= 0, k["bar_friction"], "must be >= 0");
+  non_negative(k["bar_friction"], f.bar_friction);
   f.particle_kind = e.choice(k["particle_kind"]).value_or(f.particle_kind);
 }
 
