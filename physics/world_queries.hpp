@@ -17,7 +17,7 @@ namespace gouge {
 std::vector<std::int32_t> contact_capable_elements(const World& world);
 
 // True when the scene can have contact: two or more bodies with a contact law table, not all
-// of them fixed (engine/effects.cpp also rules out bodies that can never meet).
+// of them fixed (engine/contact_reach.cpp also rules out bodies that can never meet).
 bool needs_contact(const World& world);
 
 // True when a deformable triangle has a viscous coefficient eta > 0 (a material with damping).
