@@ -9,7 +9,7 @@
 namespace gouge {
 
 // Plane strain keeps the 3D Lame lambda; plane stress uses lambda* = 2 mu lambda / (lambda + 2 mu)
-// (PHYSICS.md section 1).
+// (docs/physics.md section 1).
 enum class PlaneMode { Strain, Stress };
 
 struct Material {

@@ -1,4 +1,4 @@
-// Pure kernels of Munjiza's distributed-potential contact between two triangles (PHYSICS.md
+// Pure kernels of Munjiza's distributed-potential contact between two triangles (docs/physics.md
 // section 2; Munjiza, The Combined Finite-Discrete Element Method, Wiley 2004, sec. 2.3 and 2.5):
 // triangle potential, exact integration of the potential along clipped edges, nodal distribution,
 // Coulomb friction with a tangential penalty and the exact pair energy. No stores, no threads, no
@@ -334,7 +334,7 @@ inline void contactor_pass(const Tri& c, const double (*wc)[3], P2 ct, std::uint
     const double fn = p * len * e.i0;
     fn_sum += fn;
     if constexpr (kFriction) {
-      // Coulomb friction with a tangential penalty (PHYSICS.md section 2), applied at the
+      // Coulomb friction with a tangential penalty (docs/physics.md section 2), applied at the
       // first-moment centroid s* = int s phi ds / int phi ds of the normal force.
       double ss = e.i0 > 0.0 ? e.i1 / e.i0 : 0.5 * (e.s0 + e.s1);
       ss = std::min(e.s1, std::max(e.s0, ss));

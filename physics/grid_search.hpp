@@ -1,4 +1,4 @@
-// Broad-phase contact search for triangles (PHYSICS.md section 3). Munjiza's NBS (Munjiza &
+// Broad-phase contact search for triangles (docs/physics.md section 3). Munjiza's NBS (Munjiza &
 // Andrews, "NBS contact detection algorithm for bodies of similar size", IJNME 43, 1998) and
 // LANL's MRCK (Munjiza, Rougier & John, "MR linear contact detection algorithm", IJNME 66, 2006)
 // map elements to a grid of square cells, bucket them in linear time and test only neighbouring
@@ -7,7 +7,7 @@
 // plate triangles) the elements are split into size groups in powers of two, each with its own
 // grid (a hierarchy in the spirit of Munjiza's multi-grid variants), see grid_search.cpp.
 //
-// Only contact-capable elements (those with a node on their body's boundary, PHYSICS.md section
+// Only contact-capable elements (those with a node on their body's boundary, docs/physics.md section
 // 2; see contact_capable_elements) enter the search, and only they size the cells.
 #pragma once
 #include <cmath>
@@ -104,7 +104,7 @@ void find_pairs(const SearchInput& in, SearchScratch& scratch, std::vector<Candi
 void find_pairs_brute_force(const SearchInput& in, std::vector<CandidatePair>& out);
 
 // Largest nodal displacement norm between (x_ref, y_ref), the positions at the last detection,
-// and (x, y), m. The engine re-detects when it exceeds half the buffer (PHYSICS.md section 3).
+// and (x, y), m. The engine re-detects when it exceeds half the buffer (docs/physics.md section 3).
 // A non-finite displacement gives +infinity, so a blown-up state always triggers re-detection.
 // Exact (a max), hence the same for any number of threads.
 double max_displacement_since(std::span<const double> x, std::span<const double> y,

@@ -1,4 +1,4 @@
-// Pure kernels of the run guards (PHYSICS.md section 8): how deep one triangle's boundary edges
+// Pure kernels of the run guards (docs/physics.md section 8): how deep one triangle's boundary edges
 // reach into another's body. No stores, no threads, no allocation. Units: m.
 #pragma once
 #include <cmath>

@@ -10,7 +10,7 @@ struct Motion {
   double vx, vy, omega;  // v_{n-1/2}, omega_{n-1/2} (m/s, rad/s)
 };
 
-// Central differences on the planar rigid body (PHYSICS.md section 4, with the body's mass m
+// Central differences on the planar rigid body (docs/physics.md section 4, with the body's mass m
 // and polar inertia i; in 2D the rotation is one angle, so there is no gyroscopic term):
 // v += dt F / m, omega += dt T / i, c += dt v, angle += dt omega.
 inline Motion step(const Motion& s, double fx, double fy, double torque, double m, double i,

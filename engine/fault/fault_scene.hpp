@@ -1,5 +1,5 @@
 // The fault generator: expands a scene's [fault] section into bodies, constraints, loads,
-// contact laws, interfaces and sensors (paper section 2.2, Table 1; PHYSICS.md section 5).
+// contact laws, interfaces and sensors (paper section 2.2, Table 1; docs/physics.md section 5).
 #pragma once
 #include <cstddef>
 

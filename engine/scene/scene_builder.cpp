@@ -87,7 +87,7 @@ void fill_element(World& w, std::size_t e, std::size_t body_node0, const std::ar
   el.area0[e] = area;
   el.mu[e] = mat.shear_modulus();
   el.lambda[e] = mat.lame_lambda(w.plane);
-  // eta = 2 h xi sqrt(E rho) with h the element's smallest altitude (PHYSICS.md section 1).
+  // eta = 2 h xi sqrt(E rho) with h the element's smallest altitude (docs/physics.md section 1).
   el.eta[e] = 2.0 * cst::min_altitude(r) * mat.damping_ratio * std::sqrt(mat.young * mat.density);
   for (int k = 0; k < 3; ++k) w.nodes.mass[el.node[k][e]] += mat.density * area / 3.0;
 }
@@ -181,7 +181,7 @@ DtBudget compute_dt_budget(const World& w, bool contact) {
     if (zeta > 0) damped = true;
     take(damp, cst::critical_step(r, c, zeta), e, mat.name, h, c, zeta);
   }
-  // Contact limit (PHYSICS.md section 4, cst::contact_step: h sqrt(rho / p) / 3), with the
+  // Contact limit (docs/physics.md section 4, cst::contact_step: h sqrt(rho / p) / 3), with the
   // largest penalty the material meets. Rigid bodies keep the limit of their boundary
   // triangles' own lumped masses: conservative, since a rigid body's effective mass at a
   // contact point is far larger.
@@ -430,7 +430,7 @@ BuiltScene build_scene(const SceneSpec& scene) {
 
 void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
   World& w = *out.world;
-  // Time step (PHYSICS.md section 4).
+  // Time step (docs/physics.md section 4).
   out.budget = compute_dt_budget(w, contact);
   DtBudget& bud = out.budget;
   if (!std::isfinite(bud.limit) && !spec.run.dt)

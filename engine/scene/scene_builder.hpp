@@ -12,7 +12,7 @@
 
 namespace gouge {
 
-// One limit on the stable step: the smallest over the elements of one kind (PHYSICS.md
+// One limit on the stable step: the smallest over the elements of one kind (docs/physics.md
 // section 4).
 struct DtLimit {
   std::string kind;          // "element" (P-wave, undamped), "damping" (the same lowered by the
@@ -26,7 +26,7 @@ struct DtLimit {
   double penalty = 0;        // Pa (contact)
 };
 
-// The stable step and what limits it (PHYSICS.md section 4).
+// The stable step and what limits it (docs/physics.md section 4).
 struct DtBudget {
   double limit = 0;          // s, smallest element critical step
   std::int64_t element = -1; // the limiting element

@@ -20,7 +20,7 @@ struct RunSpec {
   bool allow_unstable_dt = false;
   int threads = 0;                     // 0: all cores
   double progress_interval = 2.0;      // wall seconds between progress lines
-  // Guards (PHYSICS.md section 8): stop with exit 3 when the energy balance error passes this
+  // Guards (docs/physics.md section 8): stop with exit 3 when the energy balance error passes this
   // (needs output.energy), or when a node is faster than max_speed (m/s). The guards system
   // checks speeds and contact penetration every guard_every steps.
   std::optional<double> stop_on_balance_error;
@@ -133,7 +133,7 @@ struct ProbeSpec {
   int line = 0;
 };
 
-// Contact between bodies (PHYSICS.md sections 2-4). Defaults apply to every material pair
+// Contact between bodies (docs/physics.md sections 2-4). Defaults apply to every material pair
 // without its own [[contact_law]].
 struct ContactSpec {
   bool present = false;                         // a [contact] section was given
@@ -162,7 +162,7 @@ struct InterfaceSpec {
   int line = 0;
 };
 
-// The sheared granular fault of the paper (section 2.2, Table 1; PHYSICS.md section 5) as one
+// The sheared granular fault of the paper (section 2.2, Table 1; docs/physics.md section 5) as one
 // generator: toothed plates, stiff bars, foam blocks at the gouge ends, a packed gouge of
 // bi-disperse disks, sensors on the tooth centres, interfaces and loading.
 struct FaultSpec {

@@ -1,6 +1,6 @@
 // ContactSearch (structural): keeps the list of candidate triangle pairs between different
 // bodies. Re-detects with the grid search only when the largest nodal displacement since the
-// last detection exceeds half the buffer, so no contact is missed (PHYSICS.md section 3); pairs
+// last detection exceeds half the buffer, so no contact is missed (docs/physics.md section 3); pairs
 // persist between detections and keep their friction state across re-detection. The
 // displacement check runs every `check_every` steps (the detection margin then covers that
 // many steps at the speeds of the last detection). Triangles of two fixed bodies are never

@@ -1,6 +1,6 @@
 // Energy: kinetic and strain energy of the state at step n, and the accumulated work of loads
 // and prescribed motion and viscous dissipation, on sample steps (StepContext::sample;
-// PHYSICS.md section 8).
+// docs/physics.md section 8).
 // Runs after the force systems and before Integration (it needs f_n and v_{n-1/2}). Rigid
 // bodies count with their rigid kinetic energy (after RigidForce, before RigidMotion).
 #pragma once

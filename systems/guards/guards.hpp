@@ -1,5 +1,5 @@
 // Guards: on a cadence, checks the state of step n against the scene's caps and records what it
-// found in World::guard (PHYSICS.md section 8): a node faster than run.max_speed, a contact
+// found in World::guard (docs/physics.md section 8): a node faster than run.max_speed, a contact
 // penetration deeper than contact.max_penetration times the smaller element's smallest
 // altitude, a triangle so deformed that its current stable step is below dt (the budget was
 // set on the undeformed mesh; a flattened triangle's altitude shrinks and the run would go

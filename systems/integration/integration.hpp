@@ -1,4 +1,4 @@
-// Integration: central differences (symplectic Euler with constant dt, PHYSICS.md section 4):
+// Integration: central differences (symplectic Euler with constant dt, docs/physics.md section 4):
 // v += dt f / m summing the force channels in a fixed order, prescribed velocities applied,
 // x += dt v. Guards non-finite state. Accumulates the work of loads and prescribed motion in
 // node.work when the energy balance is tracked. Visits only the nodes of deformable bodies:

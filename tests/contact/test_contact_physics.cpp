@@ -1,5 +1,5 @@
 // Contact physics against exact answers: momentum of an oblique collision, energy of a head-on
-// collision, energy over many confined bounces (PHYSICS.md section 7).
+// collision, energy over many confined bounces (docs/physics.md section 7).
 #include <doctest/doctest.h>
 
 #include <cmath>

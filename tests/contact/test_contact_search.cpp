@@ -1,4 +1,4 @@
-// Tests of the broad-phase contact search (PHYSICS.md section 3): the size-grouped grid search
+// Tests of the broad-phase contact search (docs/physics.md section 3): the size-grouped grid search
 // returns exactly the brute-force pair list on random mixed-size scenes and dense packings, its
 // work grows linearly (counted, not timed), and degenerate inputs are handled.
 #include <doctest/doctest.h>

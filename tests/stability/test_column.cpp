@@ -1,5 +1,5 @@
 // A column of soft particles under a slowly growing load until the elements distort strongly
-// (PHYSICS.md section 8): the run either stays valid or stops with NumericalError (exit 3)
+// (docs/physics.md section 8): the run either stays valid or stops with NumericalError (exit 3)
 // naming the step and the element or pair, and the results file never holds a non-finite
 // value. scenarios/stability/soft_column.toml: five 1 MPa disks in a clamped tube under a
 // platen loaded to 20 MPa over 20 ms. Measured: at 11.5 ms (about 11 MPa) a triangle of the top

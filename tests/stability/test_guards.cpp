@@ -1,4 +1,4 @@
-// The guards (PHYSICS.md section 8): the penetration measure against hand values, and each
+// The guards (docs/physics.md section 8): the penetration measure against hand values, and each
 // guard stopping a run with NumericalError naming the step and the body, element or pair:
 // speed cap, penetration cap, energy balance threshold; through the CLI, exit 3 with the
 // failure in /meta and no non-finite value in the file. Keys are refused where they make no

@@ -1,4 +1,4 @@
-// A deformable disc spinning freely for many turns (PHYSICS.md sections 7 and 8), undamped:
+// A deformable disc spinning freely for many turns (docs/physics.md sections 7 and 8), undamped:
 // the stresses averaged over the run against the plane-stress rotating-disc solution, total
 // energy and angular momentum drift. scenarios/stability/spinning_disc.toml: R = 50 mm,
 // 100 rad/s, 1 MPa, plane stress, 5 mm elements (780 triangles), 1180 steps per turn.

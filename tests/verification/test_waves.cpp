@@ -1,5 +1,5 @@
 // Verification: P-wave arrival in a laterally confined strip (1D strain, c_p exact) and the
-// first bending frequency of a cantilever, against the analytic answers of PHYSICS.md section 7.
+// first bending frequency of a cantilever, against the analytic answers of docs/physics.md section 7.
 #include <doctest/doctest.h>
 
 #include <cmath>

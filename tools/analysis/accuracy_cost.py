@@ -1,6 +1,6 @@
-"""What accuracy costs in time (issue 8, PHYSICS.md section 9): drives `gouge run` with --set
+"""What accuracy costs in time (issue 8, docs/physics.md section 9): drives `gouge run` with --set
 overrides, one knob at a time, and records for each value the wall time, steps, element-steps
-per second and the error against a reference: the analytic answers of PHYSICS.md section 7 for
+per second and the error against a reference: the analytic answers of docs/physics.md section 7 for
 the verification cases, and a fine-setting run for the fault (the demo scene, shortened).
 
     tools/accuracy_cost [--study NAME ...] [--smoke] [--out out/accuracy] [--csv-dir DIR]
@@ -111,7 +111,7 @@ def snapshots(f):
 def internal_forces(ref, pos, tri, stress):
     """Nodal internal forces (N/m) of constant-strain triangles from their Cauchy stress
     (sxx, syy, sxy) in the current configuration: f_a = -1/2 sum over the two edges at node a of
-    sigma n L (n L the outward edge normal times its length), PHYSICS.md section 1."""
+    sigma n L (n L the outward edge normal times its length), docs/physics.md section 1."""
     f = np.zeros_like(pos)
     x = pos[tri]                                    # (e, 3, 2)
     sxx, syy, sxy = stress[:, 0], stress[:, 1], stress[:, 2]
@@ -125,7 +125,7 @@ def internal_forces(ref, pos, tri, stress):
     return f
 
 
-# ---------------------------------------------------------------- analytic cases (PHYSICS.md 7)
+# ---------------------------------------------------------------- analytic cases (docs/physics.md 7)
 
 
 def planned_steps(runner, scene, sets):
@@ -142,7 +142,7 @@ def with_snapshots(runner, scene, sets, count):
 
 # P-wave in the confined strip (p_wave_strip.toml): the front reaches the probe at x = 100 mm
 # after d / c_p; c_p = sqrt((lambda + 2 mu) / rho) in plane strain, sqrt(E / (rho (1 - nu^2)))
-# in plane stress (lambda* = 2 mu lambda / (lambda + 2 mu)), PHYSICS.md section 1.
+# in plane stress (lambda* = 2 mu lambda / (lambda + 2 mu)), docs/physics.md section 1.
 PWAVE = VERIFICATION / "p_wave_strip.toml"
 
 

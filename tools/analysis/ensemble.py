@@ -28,7 +28,7 @@ POINT_VALUES = ("slips_per_10ms", "drop_mean", "stick_dmu_dt_per_ms", "Vu_mode_o
                 "Vl_mode_over_half_V", "dVs_mm_per_ms", "H_mm", "G_MPa", "G_over_P",
                 "vc_median_mm_per_ms", "vc_p90_mm_per_ms", "vc_max_mm_per_ms", "vc_max_over_V")
 
-# The numbers whose trend with P, V and E the paper states (PHYSICS.md section 6).
+# The numbers whose trend with P, V and E the paper states (docs/physics.md section 6).
 TREND_VALUES = ("vc_median_mm_per_ms", "vc_p90_mm_per_ms", "vc_max_mm_per_ms", "G_MPa",
                 "dVs_mm_per_ms", "slips_per_10ms")
 

@@ -147,7 +147,7 @@ def ensemble_markdown(points, trends):
 def markdown(rows, slips, per_run, shared, settings_text, extra=()):
     lines = ["# gouge analysis report", "",
              f"The analysis of Gao et al., *Plate motion in sheared granular fault system* "
-             f"(PHYSICS.md section 6) for {len(rows)} run{'s' if len(rows) != 1 else ''}. "
+             f"(docs/physics.md section 6) for {len(rows)} run{'s' if len(rows) != 1 else ''}. "
              f"Settings: {settings_text}.", "",
              "Units: time ms, displacement mm, velocity mm/ms (= m/s), P kPa, E and G MPa. "
              "Vu', Vl': modes of the PDFs of all sensor x velocities per plate; dVs = Vu' - Vl'; "
