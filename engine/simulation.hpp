@@ -1,5 +1,5 @@
 // A simulation: the built world, the systems the scene calls for (and why), the step graph,
-// and the step loop with output, progress, checkpoints, clean stops and numerical guards.
+// the numerical guards, and the run loop over the stage machine, output and checkpoints.
 #pragma once
 #include <atomic>
 #include <functional>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/registry.hpp"
+#include "engine/run/stage_machine.hpp"
 #include "engine/scene/scene_builder.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/step_graph.hpp"
@@ -91,11 +92,6 @@ class Simulation {
 
  private:
   void check_guards() const;
-  // Starts stage s at time t (the current step): its staged constraints and loads switch on
-  // and its output rates apply from this step.
-  void begin_stage(std::size_t s, double t);
-  // The output rates of stage s (the [output] ones without stages), counted from `first_step`.
-  void set_output_rates(std::size_t s, Step first_step);
 
   SceneSpec spec_;
   BuiltScene built_;
@@ -105,11 +101,8 @@ class Simulation {
   Sensors* sensors_ = nullptr;
   std::unique_ptr<StepGraph> graph_;
   mutable double energy_scale_ = 0;
-  // Output rates in force: a sample every sample_every_ steps and a snapshot every
-  // snapshot_every_ (0: none), both counted from rate_origin_ (the current stage's first step).
-  Step rate_origin_ = 0;
-  Step sample_every_ = spec_.output.series_every;
-  Step snapshot_every_ = spec_.output.snapshot_every;
+  // Output rates in force (the current stage's; a run's stage machine sets them).
+  OutputRates rates_{0, spec_.output.series_every, spec_.output.snapshot_every};
   bool sampled_ = false;  // the last step() took a sample
   double energy_floor_ = 0;  // J/m, see balance_error()
 };
