@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
 
 namespace gouge {

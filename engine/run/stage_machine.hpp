@@ -6,10 +6,11 @@
 #include <vector>
 
 #include "components/world.hpp"
-#include "engine/checkpoint/checkpoint.hpp"
 #include "engine/scene/scene_spec.hpp"
 
 namespace gouge {
+
+struct RunCursor;
 
 // The output rates in force: a sample every `sample_every` steps and a snapshot every
 // `snapshot_every` (0: none), both counted from `origin` (the current stage's first step).
