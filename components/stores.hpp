@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "components/ids.hpp"
@@ -84,6 +85,15 @@ struct ElementStore {
 // deformable: triangles with internal force, nodes integrated one by one; rigid: moved as one
 // rigid body by the sum of the forces on its nodes (systems/rigid_body); fixed: never moves.
 enum class BodyKind : std::uint8_t { Deformable, Rigid, Fixed };
+// The scene file's names of the body kinds, in enum order: the one place they are spelled.
+inline constexpr std::array<std::string_view, 3> kBodyKindNames = {"deformable", "rigid", "fixed"};
+constexpr std::string_view body_kind_name(BodyKind k) { return kBodyKindNames[static_cast<std::size_t>(k)]; }
+// The kind named `name`; Deformable for any other name (the parser admits only the three).
+constexpr BodyKind body_kind_from(std::string_view name) {
+  for (std::size_t k = 0; k < kBodyKindNames.size(); ++k)
+    if (kBodyKindNames[k] == name) return static_cast<BodyKind>(k);
+  return BodyKind::Deformable;
+}
 
 // Half-open index ranges [begin, end) (node or element indices of bodies, merged when adjacent).
 struct IndexRange {

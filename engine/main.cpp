@@ -67,10 +67,6 @@ std::string json_escape(const std::string& s) {
   return o;
 }
 
-const char* kind_name(BodyKind k) {
-  return k == BodyKind::Rigid ? "rigid" : k == BodyKind::Fixed ? "fixed" : "deformable";
-}
-
 // The accuracy preset's lines of `gouge check`: what it set and what it measured.
 std::string numerics_text(const NumericsSpec& n) {
   const NumericsPreset& p = *find_numerics_preset(n.preset);
@@ -123,7 +119,7 @@ void print_check(const Simulation& sim, bool json) {
     o << "  \"bodies\": [";
     for (std::size_t i = 0; i < w.bodies.size(); ++i)
       o << (i ? ", " : "") << "{\"name\": \"" << json_escape(w.bodies.name[i]) << "\", \"group\": \""
-        << json_escape(w.bodies.group[i]) << "\", \"kind\": \"" << kind_name(w.bodies.kind[i])
+        << json_escape(w.bodies.group[i]) << "\", \"kind\": \"" << body_kind_name(w.bodies.kind[i])
         << "\", \"nodes\": "
         << w.bodies.node_end[i] - w.bodies.node_begin[i]
         << ", \"elements\": " << w.bodies.element_end[i] - w.bodies.element_begin[i] << "}";

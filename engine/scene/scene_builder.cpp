@@ -252,9 +252,7 @@ BuiltScene build_scene(const SceneSpec& scene) {
     const BodyId id(bi);
     w.bodies.name.push_back(b.name);
     w.bodies.group.push_back(b.group.empty() ? b.name : b.group);
-    const BodyKind kind = b.kind == "rigid" ? BodyKind::Rigid
-                          : b.kind == "fixed" ? BodyKind::Fixed
-                                              : BodyKind::Deformable;
+    const BodyKind kind = body_kind_from(b.kind);
     if (kind == BodyKind::Fixed && (b.velocity[0] != 0 || b.velocity[1] != 0 || b.angular_velocity != 0))
       throw InputError(origin + ": a fixed body never moves: remove 'velocity' and "
                        "'angular_velocity' or use kind = \"rigid\" or \"deformable\"");

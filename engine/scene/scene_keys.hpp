@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "components/stores.hpp"
 #include "engine/scene/presets.hpp"
 #include "engine/scene/units.hpp"
 
@@ -92,7 +93,7 @@ struct Section {
 namespace keys {
 
 inline constexpr std::string_view kPlanes[] = {"strain", "stress"};
-inline constexpr std::string_view kBodyKinds[] = {"deformable", "rigid", "fixed"};
+inline constexpr const auto& kBodyKinds = kBodyKindNames;
 inline constexpr std::string_view kShapes[] = {"rectangle", "disk", "mesh"};
 inline constexpr std::string_view kParticleKinds[] = {"deformable", "rigid"};
 inline constexpr std::string_view kSwitches[] = {"auto", "on", "off"};
