@@ -8,7 +8,8 @@
 #include <vector>
 
 #include "components/world.hpp"
-#include "engine/scene/scene_spec.hpp"
+#include "engine/checkpoint/identity.hpp"  // build_id, scene_hash, world_fingerprint
+#include "engine/checkpoint/paths.hpp"     // default_checkpoint_path, previous_checkpoint_path
 
 namespace gouge {
 
@@ -40,22 +41,6 @@ struct CheckpointHeader {
   double dt = 0;                       // s
   int threads = 0;                     // of the writer (results do not depend on it)
 };
-
-// Identifies the executable: the version and a hash of the running binary, so a checkpoint is
-// continued only by the build that wrote it (a bitwise continuation needs the same code).
-std::string build_id();
-
-// FNV-1a 64 of the scene text and its overrides, as 16 hex digits.
-std::string scene_hash(const SceneSpec& spec);
-
-// FNV-1a 64 of the built world's fixed data (reference mesh, masses, materials, constraints,
-// loads, contact laws, dt), as 16 hex digits: catches a mesh file that changed under a scene.
-std::string world_fingerprint(const World& world);
-
-// "out/run.h5" -> "out/run.checkpoint.h5".
-std::string default_checkpoint_path(const std::string& results_path);
-// "out/run.checkpoint.h5" -> "out/run.checkpoint.prev.h5": where a write moves the old one.
-std::string previous_checkpoint_path(const std::string& path);
 
 // Writes `path` + ".tmp", fsyncs it, keeps the existing `path` as previous_checkpoint_path()
 // and renames the new file over `path`. Throws std::runtime_error if the file cannot be written.

@@ -1,0 +1,22 @@
+// A run's identity: the build that wrote a checkpoint, its scene's hash and the built world's
+// fingerprint, compared before a checkpoint is continued.
+#pragma once
+#include <string>
+
+#include "components/world.hpp"
+#include "engine/scene/scene_spec.hpp"
+
+namespace gouge {
+
+// Identifies the executable: the version and a hash of the running binary, so a checkpoint is
+// continued only by the build that wrote it (a bitwise continuation needs the same code).
+std::string build_id();
+
+// FNV-1a 64 of the scene text and its overrides, as 16 hex digits.
+std::string scene_hash(const SceneSpec& spec);
+
+// FNV-1a 64 of the built world's fixed data (reference mesh, masses, materials, constraints,
+// loads, contact laws, dt), as 16 hex digits: catches a mesh file that changed under a scene.
+std::string world_fingerprint(const World& world);
+
+}  // namespace gouge
