@@ -1,5 +1,5 @@
-// HDF5 results file (time series, metadata, mesh snapshots) written with the HDF5 C API, and
-// the XDMF index beside it that ParaView opens. Layout and guarantees: see h5_output.hpp.
+// HDF5 results file (time series, metadata, mesh snapshots) written with the HDF5 C API; the
+// XDMF index beside it is xdmf_index.cpp's. Layout and guarantees: see h5_output.hpp.
 #include "engine/output/h5_output.hpp"
 
 #include <hdf5.h>
@@ -9,13 +9,13 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <stdexcept>
 #include <utility>
 
 #include "engine/errors.hpp"
 #include "engine/output/h5_handle.hpp"
+#include "engine/output/xdmf_index.hpp"
 
 namespace gouge {
 
@@ -34,28 +34,6 @@ hsize_t series_chunk_rows(std::size_t width) {
 using h5::Handle;
 
 std::string hdf5_error_detail() { return h5::error_detail(); }
-
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-std::string format_double(double value) {
-  std::array<char, 32> buffer{};
-  std::snprintf(buffer.data(), buffer.size(), "%.17g", value);
-  return buffer.data();
-}
 
 std::string snapshot_name(std::size_t index) {
   std::array<char, 32> buffer{};
@@ -79,11 +57,7 @@ std::string normalise_dataset_name(const std::string& name) {
   }
 }
 
-struct Snapshot {
-  std::string name;
-  double time = 0;
-  std::int64_t step = 0;
-};
+using xdmf::Snapshot;
 
 }  // namespace
 
@@ -247,57 +221,8 @@ struct H5Output::Impl {
     check(H5Dset_extent(dataset, dims.data()), "truncating '" + name + "'");
   }
 
-  std::string hdf_item(const std::string& dataset, const std::string& dims,
-                       const char* number_type, int precision) const {
-    return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + number_type +
-           "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" +
-           xml_escape(h5_name) + ":" + dataset + "</DataItem>";
-  }
-
-  std::string xdmf_text() const {
-    const std::string n = std::to_string(nodes);
-    const std::string e = std::to_string(elements);
-    std::string x;
-    x += "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n";
-    x += "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n";
-    x += "<Domain>\n";
-    x += "<Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (const Snapshot& s : snapshots) {
-      const std::string base = "/snapshots/" + s.name;
-      x += "<Grid Name=\"" + s.name + "\" GridType=\"Uniform\">\n";
-      x += "<Time Value=\"" + format_double(s.time) + "\"/>\n";
-      x += "<Topology TopologyType=\"Triangle\" NumberOfElements=\"" + e + "\">" +
-           hdf_item("/mesh/triangles", e + " 3", "Int", 4) + "</Topology>\n";
-      x += "<Geometry GeometryType=\"XY\">" + hdf_item(base + "/position", n + " 2", "Float", 8) +
-           "</Geometry>\n";
-      x += "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">" +
-           hdf_item(base + "/velocity", n + " 2", "Float", 8) + "</Attribute>\n";
-      x += "<Attribute Name=\"stress\" AttributeType=\"Matrix\" Center=\"Cell\">" +
-           hdf_item(base + "/stress", e + " 3", "Float", 8) + "</Attribute>\n";
-      x += "<Attribute Name=\"element_body\" AttributeType=\"Scalar\" Center=\"Cell\">" +
-           hdf_item("/mesh/element_body", e, "Int", 4) + "</Attribute>\n";
-      x += "</Grid>\n";
-    }
-    x += "</Grid>\n</Domain>\n</Xdmf>\n";
-    return x;
-  }
-
-  // Writes the index to a temporary name and renames it over the old one, so it is never torn.
-  void write_xdmf() const {
-    const std::string temporary = xdmf_path + ".tmp";
-    {
-      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-      out << xdmf_text();
-      out.close();
-      if (!out) throw std::runtime_error("cannot write XDMF index '" + temporary + "'");
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, xdmf_path, error);
-    if (error) {
-      throw std::runtime_error("cannot rename '" + temporary + "' to '" + xdmf_path +
-                               "': " + error.message());
-    }
-  }
+  // Rewrites the XDMF index beside the file from the snapshots written so far.
+  void write_xdmf() const { xdmf::write(xdmf_path, h5_name, nodes, elements, snapshots); }
 };
 
 H5Output::H5Output(const std::string& path, const RunMetadata& meta) : impl_(new Impl) {
