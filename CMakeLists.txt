@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # gouge: a 2D combined finite-discrete element (FDEM) engine.
 cmake_minimum_required(VERSION 3.25)
 project(gouge VERSION 0.1.0 LANGUAGES C CXX)

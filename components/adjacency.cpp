@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // CSR node-to-element adjacency by counting sort: linear in the number of triangles.
 #include "components/adjacency.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Builds the CSR node-to-element adjacency used to gather element-local force slots per node.
 #pragma once
 #include "components/stores.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Contact data: the material-pair law table, the persistent list of candidate triangle pairs
 // with their friction state and element-local force slots, and the interface accounting.
 #pragma once

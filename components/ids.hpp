@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Strong index types: a node index cannot be passed where an element index is expected.
 #pragma once
 #include <cstdint>

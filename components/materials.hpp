@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Material table: elastic constants, density and damping per material, in SI units.
 #pragma once
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The catalogue of step-graph resources: one name per column group that a system may declare
 // it reads or writes (System::access). The step graph derives its edges from these names and
 // refuses any name that is not here (engine/step_graph.cpp), so a misspelt name is an error

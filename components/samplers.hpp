@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The points the sampling systems read, made by the scene builder: probes (one node each) and
 // sensor rows (points interpolated in their host triangles).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Structure-of-arrays stores for nodes, triangles and bodies. Plain data: no physics here.
 // Columns are std::vectors resized together; optional columns (force channels, work and
 // dissipation accumulators) stay empty unless a system that writes them is in the scene.

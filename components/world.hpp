@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The world: every store and table a scene needs, as plain data. Systems bind to the columns
 // they declare; the engine owns the world and the step loop.
 #pragma once

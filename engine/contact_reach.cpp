@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Contact reach: whether the bodies of a built scene can ever meet (the contact row's automatic
 // rule), from the energy bound on every node's speed.
 #include "engine/contact_reach.hpp"

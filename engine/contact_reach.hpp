@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Contact reach: whether a scene's bodies can ever meet, the automatic rule of the contact
 // systems' row in the registry (engine/registry.cpp, which also reads effects.contact).
 #pragma once

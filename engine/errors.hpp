@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Error types the CLI maps to exit codes: InputError -> 2 (bad input), NumericalError -> 3.
 #pragma once
 #include <stdexcept>

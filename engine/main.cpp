@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The gouge command line: run, resume, check and graph a scene. Exit codes: 0 success (also a
 // clean stop on SIGINT/SIGTERM, with a checkpoint), 2 bad input, 3 numerical failure.
 #include <CLI/CLI.hpp>

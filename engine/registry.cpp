@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The standard rows of the system registry, and planning and making from any registry. Each
 // row's plan reads the built scene and its [effects] switch; a switch forced "on" without its
 // prerequisites is an InputError naming the key and what is missing.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The system registry: one row per system, with its name, its place in the step, how it decides
 // from the scene whether it runs (and why), and how it is made. The engine plans every row once,
 // before the time step is chosen, then makes the systems that are in; `gouge check` and `gouge

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Simulation: system selection, graph construction once per scene, the numerical guards, and
 // the run loop that drives the stage machine, the run's output and the checkpoint policy.
 #include "engine/simulation.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A simulation: the built world, the systems the scene calls for (and why), the step graph,
 // the numerical guards, and the run loop over the stage machine, output and checkpoints.
 #pragma once

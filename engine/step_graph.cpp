@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Step graph derivation (EnTT flow style: registration order plus declared access) and its
 // tbb::flow::graph runner.
 #include "engine/step_graph.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The step graph: dependencies derived from what each system declares it reads and writes, in
 // registry order, reduced to the edges that matter, and run as one tbb::flow::graph per step.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Deterministic parallel sums: fixed blocks of kBlock items, partial sums added in block order,
 // so the result is bitwise the same for any number of threads.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fixed block size of parallel loops over nodes and elements.
 #pragma once
 #include <cstddef>

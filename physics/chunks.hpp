@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Fixed chunks over index ranges: the work units of parallel loops over the nodes or elements
 // of some bodies only (deformable ones, say). Fixed, so results never depend on thread count.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Pure kernels of Munjiza's distributed-potential contact between two triangles (docs/physics.md
 // section 2; Munjiza, The Combined Finite-Discrete Element Method, Wiley 2004, sec. 2.3 and 2.5):
 // triangle potential, exact integration of the potential along clipped edges, nodal distribution,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Pure kernels of the large-strain constant-strain triangle (docs/physics.md section 1; Munjiza 2004,
 // ch. 4 and Munjiza, Knight & Rougier 2011): deformation gradient from edge matrices, the
 // Y-family stress law, nodal forces and the strain energy. No stores, no threads, no allocation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Gathering one contact pair's kernel input from the stores.
 #include "physics/gather.hpp"
 

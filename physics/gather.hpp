@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Gathering kernel inputs from the stores: a triangle's nodes from a position or velocity column,
 // and one contact pair's triangles, velocities and law.
 #pragma once

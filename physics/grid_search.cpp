@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Broad-phase contact search: size-grouped uniform grids with counting-sort buckets
 // (Munjiza & Andrews 1998, NBS; Munjiza, Rougier & John 2006, MRCK).
 //

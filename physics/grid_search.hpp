@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Broad-phase contact search for triangles (docs/physics.md section 3). Munjiza's NBS (Munjiza &
 // Andrews, "NBS contact detection algorithm for bodies of similar size", IJNME 43, 1998) and
 // LANL's MRCK (Munjiza, Rougier & John, "MR linear contact detection algorithm", IJNME 66, 2006)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Pure kernels of the run guards (docs/physics.md section 8): how deep one triangle's boundary edges
 // reach into another's body. No stores, no threads, no allocation. Units: m.
 #pragma once

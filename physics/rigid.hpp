@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Rigid-body kernels (pure functions of plain values): the planar rigid motion of a body's
 // points, and the central-difference update of its centre of mass and angle.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Rigid store set-up, point velocity and kinetic energy.
 #include "physics/rigid_state.hpp"
 

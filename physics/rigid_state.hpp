@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Rigid bodies at the level of the store: setting up world.rigid, the synchronised velocity of a
 // point, the leapfrog kinetic energy.
 #pragma once

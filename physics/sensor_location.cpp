@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Sensor placement: the triangle of the body whose smallest barycentric weight is largest.
 #include "physics/sensor_location.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Placing a sensor: its host triangle and barycentric weights in the reference configuration.
 #pragma once
 #include "components/samplers.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The stable-step rules of explicit central differences, each written once: the element (P-wave)
 // limit, its lowering by viscous damping, and the contact (penalty spring) limit; for the
 // undeformed mesh (the dt budget, engine/scene/scene_builder.cpp) and for a triangle in its

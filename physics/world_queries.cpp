@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // World queries: contact-capable elements, whether contact, damping and loads can matter, and
 // the largest penalty each material meets.
 #include "physics/world_queries.hpp"

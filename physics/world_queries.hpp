@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Questions about a built world that the builder, the registry and several systems ask: which
 // elements can touch, whether contact, damping or loads can matter, the largest penalty each
 // material meets.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Whole-world stress and energy sums (block-ordered, so bitwise the same for any thread count).
 #include "physics/world_sums.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Whole-world quantities for output and the energy balance: element stress, strain energy,
 // contact energy, rigid kinetic energy. Deterministic block-ordered sums.
 #pragma once

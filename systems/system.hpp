@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The system interface: a named step of the simulation that declares the columns it reads and
 // writes. The engine derives the step graph from these declarations; a system touches nothing
 // it has not declared.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Test helpers: one dataset of an open results file as doubles, and every floating-point
 // dataset of a results file (except /meta), by path.
 // HDF5 1.10 API (Debian 12).

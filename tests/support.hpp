@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Shared helpers for tests: build a simulation from scene text, find nodes, run the CLI.
 #pragma once
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Checkpoint files with the HDF5 C API. One list of the world's evolving state
 // (visit_world_state) drives both the writer and the reader, so the two cannot drift apart.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Checkpoints: everything a run needs to continue bit for bit (the world's evolving state and
 // the step loop's cursor), in an HDF5 file of its own, replaced atomically at each write
 // (temporary file, fsync, rename) with the one before kept as the previous checkpoint.

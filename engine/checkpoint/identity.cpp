@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Build id, scene hash and world fingerprint, all FNV-1a 64 (fast, not cryptographic).
 #include "engine/checkpoint/identity.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A run's identity: the build that wrote a checkpoint, its scene's hash and the built world's
 // fingerprint, compared before a checkpoint is continued.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Checkpoint file names derived from a results file or a checkpoint.
 #include "engine/checkpoint/paths.hpp"
 

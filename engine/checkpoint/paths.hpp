@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Where checkpoints go: the default checkpoint beside a results file and the previous one kept.
 #pragma once
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Fault generator: two toothed plates, two stiff bars, two foam blocks and the packed gouge,
 // with the loading of the paper: P on the bottom bar (ramped: consolidation), then V on the
 // top bar (shearing). The bars are "attached" by a contact law that does not slide.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fault generator: expands a scene's [fault] section into bodies, constraints, loads,
 // contact laws, interfaces and sensors (paper section 2.2, Table 1; docs/physics.md section 5).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Random sequential addition of a two-size disk packing on a uniform cell grid, driven by its own
 // xoshiro256** generator and explicit fused multiply-adds, so a seed gives the same bits anywhere.
 #include "engine/fault/packing.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Initial gouge packing for the sheared fault model (paper section 2.2): disks of two diameters
 // placed at random without overlap in a rectangle, seeded and bitwise reproducible everywhere.
 #pragma once

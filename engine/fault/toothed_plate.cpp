@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Meshing of the fault model's toothed plates: the tooth row's curves and a graded size field.
 #include "engine/fault/toothed_plate.hpp"
 

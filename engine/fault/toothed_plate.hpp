@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The toothed plates of the sheared granular fault model, meshed through Gmsh (mesh.hpp).
 // Gmsh is not thread-safe: call mesh_toothed_plate from one thread only, like the mesh_* calls.
 #pragma once

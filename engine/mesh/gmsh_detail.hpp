@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Internal to the Gmsh meshing sources: the Gmsh session, error translation and shared helpers.
 // Not for other callers (they use engine/mesh/mesh.hpp). Not thread-safe, like Gmsh itself.
 #pragma once

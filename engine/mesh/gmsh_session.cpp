@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The Gmsh session: start-up with reproducible options, finalising, and Gmsh error translation.
 #include "engine/mesh/gmsh_detail.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Triangle meshes from Gmsh's C++ API: built-in shapes and .msh files, read into plain arrays.
 // Gmsh is not thread-safe: call the mesh_* functions and read_msh from one thread only.
 // The fault model's toothed plates: engine/fault/toothed_plate.hpp.

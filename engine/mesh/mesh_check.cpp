@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The mesh checks and transforms declared in mesh.hpp: validate_mesh and translate_rotate.
 #include "engine/mesh/mesh.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // From Gmsh's current model to MeshData: triangles, nodes renumbered by tag, named sets.
 #include "engine/mesh/gmsh_detail.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Mirror join of a half mesh: image nodes appended after the originals, axis nodes shared.
 #include "engine/mesh/mesh_mirror.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Mirror-symmetric meshes: a half mesh (x >= cx) and its reflection about x = cx joined along
 // the axis, so a symmetric scene stays symmetric to round-off.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Morton-order renumbering of triangles and first-touch renumbering of nodes.
 #include "engine/mesh/mesh_order.hpp"
 

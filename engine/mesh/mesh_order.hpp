@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Renumbers a mesh for memory locality: triangles along a Morton (Z-order) curve of their
 // centroids, nodes in order of first use by those triangles, so the force and gather passes
 // stream through nearby memory.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // read_msh: a .msh file read, screened (msh_screen.hpp) and handed to Gmsh as a private copy.
 #include "engine/mesh/mesh.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The .msh screen: a walk over a .msh file's sections that refuses what Gmsh 4.8 mishandles.
 #include "engine/mesh/msh_screen.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Screening of .msh files before Gmsh reads them (internal to the meshing sources).
 #pragma once
 #include <string>

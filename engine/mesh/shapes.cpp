@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The built-in shapes of mesh.hpp (rectangle, disk, half disk), meshed with Gmsh's geo kernel.
 #include "engine/mesh/mesh.hpp"
 

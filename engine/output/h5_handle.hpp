@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // RAII ownership of HDF5 identifiers and the innermost message of the HDF5 error stack, shared
 // by the results file (h5_output.cpp) and the checkpoint file (checkpoint.cpp).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // HDF5 results file (time series, metadata, mesh snapshots) written with the HDF5 C API; the
 // XDMF index beside it is xdmf_index.cpp's. Layout and guarantees: see h5_output.hpp.
 #include "engine/output/h5_output.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // One HDF5 results file per run: time series, run metadata and mesh snapshots, with an XDMF
 // index beside it (OUT.xdmf) that ParaView opens. Every dataset carries a "units" attribute.
 // Not thread-safe: the engine calls it from the step loop's thread, between steps.

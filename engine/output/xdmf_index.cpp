@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // XDMF 3 text of the results file's snapshots, written atomically beside the HDF5 file.
 #include "engine/output/xdmf_index.hpp"
 

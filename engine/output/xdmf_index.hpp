@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The XDMF index beside a results file (OUT.xdmf) that ParaView opens: one grid per mesh
 // snapshot, its data read from the HDF5 file. Internal to engine/output (used by h5_output.cpp).
 #pragma once

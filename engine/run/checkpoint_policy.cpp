@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The checkpoint policy: the header and path of a run's checkpoints, when one is due, writing it.
 #include "engine/run/checkpoint_policy.hpp"
 

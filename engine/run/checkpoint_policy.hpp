@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The run's checkpoint policy: where checkpoints go, when they are due, writing them, warnings.
 #pragma once
 #include <chrono>

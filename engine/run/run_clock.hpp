@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The run's wall clock: progress lines with an ETA, seconds summed over sessions, the profile.
 #pragma once
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The run's output: the channel table, the results file new or continued, rows, snapshots, /meta.
 #include "engine/run/run_output.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The run's results file: time-series channels, a new or continued file, rows, snapshots, /meta.
 #pragma once
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The stage machine: stage ends (duration, settling, interface load), stage starts, output rates.
 #include "engine/run/stage_machine.hpp"
 

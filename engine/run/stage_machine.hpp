@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The run's stages in order: when one ends, what switches on as the next begins, its output rates.
 #pragma once
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The scene key tables as Markdown, and the README's generated key tables rewritten from them.
 #include "engine/scene/key_docs.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The scene key tables as Markdown: the generated key tables of scenarios/README.md.
 #pragma once
 #include <string>

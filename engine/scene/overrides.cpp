@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Edits of the scene TOML tree before its sections are read: --set overrides, [numerics] preset.
 #include "engine/scene/overrides.hpp"
 

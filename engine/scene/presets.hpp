@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Accuracy presets (`[numerics] preset`): the knobs of docs/accuracy-cost.md set together, with
 // what each measured on the reduced fault model. Header-only: the scene parser (and the fuzz
 // target built from it alone) and `gouge check` read the same table.

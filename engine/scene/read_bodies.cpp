@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Readers of [[body]] and what refers to bodies: constraint, traction, probe, interface, sensors.
 #include <algorithm>
 #include <filesystem>

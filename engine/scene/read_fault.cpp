@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The scene's [fault] generator keys and the [[stage]]s of a run.
 #include "engine/errors.hpp"
 #include "engine/scene/section_readers.hpp"

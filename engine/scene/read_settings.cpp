@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Readers of [run], [model], [output], [checkpoint], [contact], [effects], materials, contact laws.
 #include <algorithm>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Scene building: bodies in scene order, each a contiguous range of nodes and elements.
 #include "engine/scene/scene_builder.hpp"
 

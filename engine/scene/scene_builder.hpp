@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Turns a validated SceneSpec into a World: meshes each body through Gmsh, fills the stores,
 // resolves node and edge sets, constraints, tractions and probes, and works out the dt budget.
 #pragma once

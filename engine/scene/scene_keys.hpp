@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The keys of every scene section, each written once: name, kind, range, default and meaning.
 // The section readers take their key names from these tables (Section::operator[] fails to
 // compile for a key that is not in the table), an unknown key's message lists the table, and

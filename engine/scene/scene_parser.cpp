@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Scene TOML to a validated SceneSpec in SI units; every message names file, line, key and range.
 // Quantities are TOML numbers (SI) or unit strings ("2 mm", see units.hpp). The sections and
 // their keys are the tables of scene_keys.hpp (scenarios/README.md shows them); --set overrides

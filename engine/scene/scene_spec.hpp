@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A scene as plain, validated values in SI units: what parse_scene() makes of a TOML file.
 // The scene builder turns it into a World; nothing here knows about stores or systems.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The scene section readers: each reads its section's keys into its part of a SceneSpec.
 #pragma once
 #include <map>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Typed, checked reads of one scene section's keys: types, units, ranges and choices.
 #include "engine/scene/toml_entry.hpp"
 

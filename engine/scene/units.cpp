@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Quantity strings to SI values: a number, then a product of units with optional exponents.
 #include "engine/scene/units.hpp"
 

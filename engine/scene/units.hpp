@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Physical quantities in scene files: "2.5 MPa", "1150 kg/m^3", "5e-4 mm/ms" parsed to SI values
 // with their dimension, and the checked read of a TOML value of an expected dimension.
 #pragma once

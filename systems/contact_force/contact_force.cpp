@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ContactForce: pair pass (kernels, slots, per-block sums), then node gather pass.
 #include "systems/contact_force/contact_force.hpp"
 

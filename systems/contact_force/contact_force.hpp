@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ContactForce: Munjiza's distributed potential contact force with Coulomb friction for every
 // candidate pair (physics/contact_potential.hpp), written to pair-local slots and gathered per node into
 // node.force_contact (no atomics). Also sums the interface forces and frictional dissipation

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ContactSearch: displacement check every step, grid search on demand, merge with the old pair
 // list (both sorted by (a, b)) to carry friction state, CSR of pair slots per node.
 #include "systems/contact_search/contact_search.hpp"

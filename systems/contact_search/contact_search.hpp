@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ContactSearch (structural): keeps the list of candidate triangle pairs between different
 // bodies. Re-detects with the grid search only when the largest nodal displacement since the
 // last detection exceeds half the buffer, so no contact is missed (docs/physics.md section 3); pairs

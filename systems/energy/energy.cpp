@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Energy: block-ordered sums over nodes and elements on sample steps only.
 #include "systems/energy/energy.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Energy: kinetic and strain energy of the state at step n, and the accumulated work of loads
 // and prescribed motion and viscous dissipation, on sample steps (StepContext::sample;
 // docs/physics.md section 8).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Guards: block-parallel scans of nodes and contact pairs on the guard cadence; per-block
 // results are combined in block order (lowest index wins ties), so what is reported does not
 // depend on the number of threads.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Guards: on a cadence, checks the state of step n against the scene's caps and records what it
 // found in World::guard (docs/physics.md section 8): a node faster than run.max_speed, a contact
 // penetration deeper than contact.max_penetration times the smaller element's smallest

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Integration: one fused pass over nodes (velocity, position, finiteness check per block), then
 // the prescribed components in constraint-table order.
 #include "systems/integration/integration.hpp"

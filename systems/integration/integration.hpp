@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Integration: central differences (symplectic Euler with constant dt, docs/physics.md section 4):
 // v += dt f / m summing the force channels in a fixed order, prescribed velocities applied,
 // x += dt v. Guards non-finite state. Accumulates the work of loads and prescribed motion in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // InternalForce: element pass (stress, slots, inversion guard), then node gather pass.
 #include "systems/internal_force/internal_force.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // InternalForce: the large-strain CST stress of every deformable triangle, as nodal forces in
 // node.force_internal (element-local slots gathered per node through CSR; no atomics). Only the
 // triangles and nodes of deformable bodies are visited; rigid and fixed bodies have none.

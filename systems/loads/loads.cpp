@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Loads: gravity per node (parallel), then boundary edges in table order (sequential, so the sum
 // at a shared node is the same for any thread count).
 #include "systems/loads/loads.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Loads: gravity, the stage's mass-proportional drag (-rate m v_{n-1/2}, explicit) and boundary
 // tractions or pressures, optionally ramped in time, written to node.force_external. Prescribed velocities are constraints, applied by Integration.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Probes: a handful of nodes read on sample steps; sequential, the cost is the probe count.
 #include "systems/probes/probes.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Probes: position and velocity of chosen nodes at step n, on sample steps, for the time
 // series. Velocity is the synchronised v_n = v_{n-1/2} + dt/2 f_n / m, like the energy (on a
 // rigid body, that of its rigid motion).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Rigid bodies: per-body reductions in node order (deterministic), one parallel task per body.
 #include "systems/rigid_body/rigid_body.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Rigid bodies (kind = "rigid"): RigidForce sums the force channels on each rigid body's nodes
 // into a force and a torque about its centre of mass (rigid.wrench); RigidMotion integrates the
 // body's translation and rotation with central differences and sets its nodes' positions and

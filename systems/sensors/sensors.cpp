@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Sensors: barycentric interpolation of nodal displacement and synchronised velocity.
 #include "systems/sensors/sensors.hpp"
 

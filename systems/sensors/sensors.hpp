@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Sensors: points fixed in a body's material, each interpolated in its host triangle with the
 // barycentric weights of its reference position; on sample steps they record displacement
 // and velocity (the synchronised v_n = v_{n-1/2} + dt/2 f_n / m; on a rigid body that of its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Test helper: compares every dataset of two HDF5 files bit for bit (the C API, no h5py).
 #pragma once
 #include <hdf5.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Checkpoint and resume: a run stopped at a checkpoint and resumed writes a results file whose
 // every dataset is bitwise identical to that of the run done in one go, in process (the fault
 // model: contact, friction, sensors, interfaces, tractions) and through the CLI after SIGTERM

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Unit tests of the component stores: strong ids, column sizing, CSR adjacency, materials.
 #include <doctest/doctest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Unit tests of the distributed-potential contact kernels: potential, clipping, exact edge
 // integrals, momentum conservation, energy-force consistency, symmetry, friction and degenerate
 // configurations. Each compares against an analytic answer with a stated tolerance.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Contact physics against exact answers: momentum of an oblique collision, energy of a head-on
 // collision, energy over many confined bounces (docs/physics.md section 7).
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of the broad-phase contact search (docs/physics.md section 3): the size-grouped grid search
 // returns exactly the brute-force pair list on random mixed-size scenes and dense packings, its
 // work grows linearly (counted, not timed), and degenerate inputs are handled.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Coulomb friction against the analytic answers of docs/physics.md section 7, with tilted gravity
 // standing in for an incline (scenarios/verification/block_on_floor.toml, mu = 0.3).
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Hertz line contact of a disc pressed on a flat (scenarios/verification/hertz.toml): the
 // contact half-width against b = sqrt(4 P R / (pi E*)), on meshes refined towards the contact.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // High-speed disc impacts at 1, 10, 100 and 1000 m/s with dt within the limit: no missed
 // detection (counted), no tunnelling (the discs rebound and never pass through each other).
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Interface force accounting: the contact force between two named body groups, summed in the
 // force pass. At rest it carries the weight; sliding, shear / normal is the friction coefficient.
 #include <doctest/doctest.h>

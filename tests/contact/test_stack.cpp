@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A column of five discs dropped on a floor settles into a stack without drifting sideways.
 #include <doctest/doctest.h>
 

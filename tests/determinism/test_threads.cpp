@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Results do not depend on the number of threads: fixed blocks, block-ordered sums, CSR
 // gathers and canonical pair order make 1-, 2- and 4-thread runs bitwise identical (4 threads
 // oversubscribe a 2-core machine, which changes the task interleaving, not the result).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Effects: the systems in the graph follow from the scene and its [effects] switches; absent
 // systems allocate no columns; forcing an effect on without its prerequisites is an error that
 // names them; frictionless variants give the same output bit for bit; sensors on a cadence

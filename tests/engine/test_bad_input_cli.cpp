@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Bad input end to end: every scene of tests/data/bad_scenes makes `gouge run` exit 2 with a
 // message containing the file's "# expect:" substring, and writes no output file; so does a
 // scene on every mesh of tests/data/bad_meshes. Each run is bounded in memory (ulimit -v, not

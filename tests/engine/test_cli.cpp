@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The command line end to end: check --json, graph --dot, a successful run's output file, and a
 // numerical failure that exits 3 naming the step while keeping the output written so far.
 #include <doctest/doctest.h>

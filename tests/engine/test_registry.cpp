@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The system registry: the standard rows in step order; a toy system registered from this file
 // alone (no other file knows it) is planned, made, ordered by its declared data and run every
 // step; a misspelt or immutable-written resource is refused naming the system; rows are unique.

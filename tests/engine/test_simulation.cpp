@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Engine tests on small scenes: systems chosen from the scene, the dt budget, the patch test
 // through the whole internal-force system, guards, loads against static equilibrium.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Stages: staged constraints hold until their stage begins, then follow their prescription;
 // a settling stage ends early once the kinetic energy has died down; each stage has its own
 // output rates.

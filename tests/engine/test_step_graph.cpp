@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Unit tests of the step-graph builder: edges from declared access, order, no redundant edges.
 #include <doctest/doctest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The demo (scenarios/demo.toml, the README's first command) in CI: it consolidates by its load
 // criterion, then shears, writing every dataset; the macroscopic friction stays finite and, once
 // the top bar has loaded the plates, positive on both interfaces. The full demo (70 ms, the

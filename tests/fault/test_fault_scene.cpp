@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The paper's fault model as a scene: `gouge check --json` reports its counts without stepping,
 // and bad fault parameters exit 2 with a message naming the problem.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Unit tests of the gouge packing: no overlaps, disks inside the region with the gap, exact size
 // counts, seeded reproducibility, the paper's 2817-disk case, and the input errors.
 #include <doctest/doctest.h>

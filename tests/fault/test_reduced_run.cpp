@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A short run of the reduced fault model through the CLI: it completes and writes the sensor,
 // interface, friction and thickness datasets, all finite, with the thickness of the packed gouge.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The paper's 12 runs (scenarios/fault/runs.csv, run by tools/sweep): every row's overrides are
 // accepted by the paper scene and land in the parsed values; the groups are the paper's.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests for the meshes of the sheared granular fault model (paper section 2.2, Table 1): the
 // toothed plates' tooth count and placement, area, orientation, named sets, sizing and inputs.
 #include <doctest/doctest.h>

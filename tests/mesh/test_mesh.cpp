@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests for the Gmsh-backed meshes: built-in rectangle and disk (area, orientation, sets,
 // scaling, determinism), read_msh on good, truncated and malformed files, and the mesh checks.
 #include <doctest/doctest.h>

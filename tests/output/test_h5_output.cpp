@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Tests for H5Output: the HDF5 layout read back with the HDF5 C API, the XDMF index, errors,
 // that a writer killed with SIGKILL leaves a file that opens, and the append mode of a resume.
 // (The suite is not called "output": doctest's CTest discovery script has a variable of that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Rigid and fixed bodies: free flight conserves momentum and angular momentum to round-off, a
 // very stiff deformable body moves like the rigid one, collisions conserve momentum, sensors
 // read the rigid motion, fixed bodies never move, and the scene rules for kinds.

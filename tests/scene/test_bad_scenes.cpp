@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The bad-input corpus: every tests/data/bad_scenes/*.toml names the message substring it expects
 // on its first line ("# expect: ..."). Files starting with '9' are engine-level: they must parse.
 #include <doctest/doctest.h>

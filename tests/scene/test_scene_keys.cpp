@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The scene key tables: scenarios/README.md shows them as they are; unknown-key messages list them.
 #include <doctest/doctest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Scene parsing: values and defaults, overrides, mesh paths, and the content of error messages.
 #include <doctest/doctest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Quantity strings: values in SI, dimensions, error messages, and value_as on TOML nodes.
 #include <doctest/doctest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Shared helpers of the stability suite: step a simulation while tracking the worst energy
 // balance error, and scan a results file for non-finite values.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Nearly incompressible plates (docs/physics.md sections 1, 4 and 8): a nu = 0.49 block in confined
 // compression and free vibration, compared with nu = 0.3 and with plane stress; then the
 // locking of the constant-strain triangle at nu = 0.49, measured in bending.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A column of soft particles under a slowly growing load until the elements distort strongly
 // (docs/physics.md section 8): the run either stays valid or stops with NumericalError (exit 3)
 // naming the step and the element or pair, and the results file never holds a non-finite

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Energy balance of contact, isolated (docs/physics.md sections 2 and 8): two deformable discs
 // pressed together and released without friction or damping, over penalties from 1 to 100 x E
 // and two time steps; then a dense pack of soft particles with the soft 0.4 GPa penalty.

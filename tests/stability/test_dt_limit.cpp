@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Each case of the stability suite at a time step above the computed limit (docs/physics.md
 // section 4): 5 % above it the budget refuses the scene; forced (run.allow_unstable_dt) to a
 // step where it does go unstable, a guard stops the run (NumericalError, exit 3) naming the

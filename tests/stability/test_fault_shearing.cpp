@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The fault demo's shearing stage (issue 7): plates at nu = 0.49, particles 20 times stiffer than
 // the plates, 0.4 GPa penalty between particles, friction, stick-slip. Asserted: the energy
 // balance closes within 1 % of the largest energy term, no guard fires (a guard stops the run

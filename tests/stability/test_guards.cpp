@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The guards (docs/physics.md section 8): the penetration measure against hand values, and each
 // guard stopping a run with NumericalError naming the step and the body, element or pair:
 // speed cap, penetration cap, energy balance threshold; through the CLI, exit 3 with the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Hard contacts (docs/physics.md section 8): a steel disc dropped on 1 MPa foam with a 4 GPa
 // penalty, and steel discs colliding head on at 1, 10, 100 and 1000 m/s. Both undamped and
 // frictionless, so the energy balance must close on its own (gravity's and the clamp's work

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A deformable disc spinning freely for many turns (docs/physics.md sections 7 and 8), undamped:
 // the stresses averaged over the run against the plane-stress rotating-disc solution, total
 // energy and angular momentum drift. scenarios/stability/spinning_disc.toml: R = 50 mm,

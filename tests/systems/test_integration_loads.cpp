@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Unit tests of Integration and Loads on a hand-built world: the exact discrete kinematics of
 // central differences under a constant force, prescribed components, channel sums, traction
 // and pressure resultants, ramps.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Unit tests of the CST kernels: objectivity, patch test, small-strain limit, energy-force
 // consistency. Analytic answers with stated tolerances.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Sensors: on a body moving rigidly at a known velocity every sensor reads that velocity and
 // the displacement v t (round-off); points outside the body are refused.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Helpers shared by the verification and stability cases that compare with the same analytic
 // solutions: the rotating disc's polar stresses and the cantilever's first bending mode.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Verification: energy conservation of an undamped vibrating body over 1e5 steps, and the
 // stresses of a freely spinning disc against the plane-stress rotating-disc solution.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Verification: P-wave arrival in a laterally confined strip (1D strain, c_p exact) and the
 // first bending frequency of a cantilever, against the analytic answers of docs/physics.md section 7.
 #include <doctest/doctest.h>

@@ -1,3 +1,6 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Just over 600 lines: the study's case table, runner, error measures and CSV/table output share
+# one run record and are read together; the plots are already apart (accuracy_plots.py).
 """What accuracy costs in time (issue 8, docs/physics.md section 9): drives `gouge run` with --set
 overrides, one knob at a time, and records for each value the wall time, steps, element-steps
 per second and the error against a reference: the analytic answers of docs/physics.md section 7 for

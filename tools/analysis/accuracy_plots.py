@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Plots of the accuracy-cost study (tools/accuracy_cost): error against wall time, one curve
 per knob, one panel per error measure, log-log; one PNG per study CSV.
 """

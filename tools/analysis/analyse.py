@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """One run's numbers for the report (docs/physics.md section 6) over its analysis window: slips and
 sticks, the stick slope of mu, the PDF modes and dVs, H, the stress and strain rates, G, couple
 strengths. SI inside; `numbers` holds the table in the paper's units (mm, ms, mm/ms, kPa, MPa).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Several runs of one point (the same P, V and E, different packing seeds) taken together.
 
 A single short run of a granular fault is one sample of a chaotic system (docs/accuracy-cost.md:

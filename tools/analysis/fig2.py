@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Figure 2 of the paper from a gouge run: mean x velocity of the upper and lower sensor rows
 over time with the macroscopic friction coefficient mu below it (stick-phase fits in green), and
 the stick-phase velocity difference as an inset. tools/report draws it too, with the rest.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The paper's figures (2, 3a, 4-8) drawn from tools.analysis.analyse results with matplotlib
 (Agg), in the paper's units: ms, mm, mm/ms, kPa, MPa. Upper plate blue, lower red, as in the
 paper. Each function writes one PNG and returns its path.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The paper's analysis of one or more fault runs in one command: figures (PNG), the numbers
 table (JSON and CSV, one row per run, and one per slip) and report.md showing them together.
 Runs of the same P, V and E (packing seeds) are also pooled: points.csv has each point's mean

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """A gouge fault run read from its HDF5 file (README "Output"): sensor rows, interface mu,
 gouge thickness, and the run's P, V and E from the scene text and overrides stored in /meta.
 Everything is kept in SI (s, m, m/s, Pa); InputError names what is missing.

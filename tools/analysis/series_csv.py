@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Scalar time series of a gouge run as CSV (a small extract to commit or plot elsewhere).
 
     /usr/bin/python3 -m tools.analysis.series_csv RUN.h5 /fault/thickness /interface/upper/fy \\

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The paper's analysis (Gao et al., sections 3.2-3.3) as pure functions of arrays: slips from
 drops of mu, stick phases, couple strengths and their CCDF, PDF modes, the stress and strain
 rates and the effective shear modulus G. No files, no plotting; units are the caller's, used

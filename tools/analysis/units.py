@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Quantity strings of gouge scenes ("28 kPa", "5e-4 mm/ms") to SI values, and the paper's
 presentation units (mm, ms, mm/ms, kPa, MPa) as factors from SI.
 """

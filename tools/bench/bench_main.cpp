@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Throughput benchmarks, 1 and 2 threads, medians of repeats:
 //   gouge_bench [slab] [element_size] [steps] [repeats]  internal force + integration on a slab
 //   gouge_bench pack [disks] [steps] [repeats]           a confined dense pack of meshed disks:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // libFuzzer target for the scene reader: any bytes either parse or throw InputError; anything
 // else (a crash, a sanitizer report, another exception, a hang, unbounded memory) is a bug.
 // Build and run: see tools/fuzz/README.md.

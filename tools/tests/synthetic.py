@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Synthetic fault runs in the engine's HDF5 layout (README "Output") with known answers: a
 sawtooth mu with a set stick slope and set drops, stick velocities drawn around set modes, slip
 couple strengths with a set mean per slip, a set gouge thickness. Junk before the window (a

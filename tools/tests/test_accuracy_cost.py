@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """tools/analysis/accuracy_cost: the pieces of its error measures that can be checked by hand."""
 import math
 import unittest

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Tests of tools.analysis.fig2 and series_csv on a small synthetic run file with known values."""
 import contextlib
 import io

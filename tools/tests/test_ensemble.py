@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Runs pooled by point and trends across groups (tools/analysis/ensemble.py): the power-law fit
 against constructed power laws, the point summaries against hand-computed means, and the whole
 path through `tools/report` on synthetic seeds of a P group whose G is proportional to P.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """End to end: synthetic run files in the engine's layout through `tools/report` (the bash
 wrapper, as a user runs it); the files appear and numbers.json holds the constructed values.
 Tolerances are stated with each check (a few times the worst error over 30 seeds).

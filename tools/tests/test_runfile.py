@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """tools.analysis.units and runfile: quantity strings, --set overrides recovered from a stored
 command line, P/V/E of a scene, the analysis window, and clear errors for bad run files.
 """

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """tools.analysis.stickslip on synthetic signals with known answers: a sawtooth mu (slips,
 drops, stick slope), velocities from known distributions (modes, dVs), couple strengths with a
 known CCDF (exponential, power law), G from a set slope, dVs and H. Tolerances are stated with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """tools/sweep with packing seeds: the commands it builds (a dry run), the file names, and the
 skipping of finished runs and the resuming of stopped ones, with a stand-in for the engine."""
 import os
