@@ -1,6 +1,8 @@
 // The gouge command line: run, resume, check and graph a scene. Exit codes: 0 success (also a
-// clean stop on SIGINT/SIGTERM, with a checkpoint), 2 bad input, 3 numerical failure.
+// clean stop on SIGINT/SIGTERM, with a checkpoint), 2 bad input, 3 numerical failure. Reports
+// go to standard output, log lines (progress and errors) to standard error.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -273,7 +275,6 @@ int run_main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
-  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   try {
     if (keys->parsed()) {
       if (readme.empty()) {
@@ -388,6 +389,10 @@ int run_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Log lines (progress, warnings, errors) are diagnostics: standard error, so that
+  // `gouge ... > log` still shows a failure and reports (check, graph, keys) stay on stdout.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("gouge"));
+  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   try {
     return run_main(argc, argv);
   } catch (const std::exception& e) {

@@ -13,6 +13,7 @@
 #include "engine/errors.hpp"
 #include "engine/run/checkpoint_policy.hpp"
 #include "engine/run/run_clock.hpp"
+#include "engine/run/run_files.hpp"
 #include "engine/run/run_output.hpp"
 #include "systems/probes/probes.hpp"
 #include "systems/sensors/sensors.hpp"
@@ -156,6 +157,8 @@ RunSummary Simulation::run(const RunOptions& opt) {
   const std::vector<std::string> names = system_names();
   RunSummary sum;
   CheckpointPolicy checkpoints(spec_, w, opt);
+  // Before anything is opened for writing: no output is an input, every output can be written.
+  check_run_files(run_files(spec_, opt.output_path, checkpoints.path(), opt.resume_from));
   RunOutput output(*this, probes_, sensors_);
   StageMachine stages(built_.stages, spec_.output, w, rates_);
   RunCursor cur;  // the state of the sessions before (a resumed run's)

@@ -73,7 +73,9 @@ class Simulation {
   void step();
   // Runs the planned steps (or continues from options.resume_from), writing output and
   // checkpoints; returns early, with a checkpoint, when asked to stop. Throws NumericalError
-  // (after flushing output), InputError for a checkpoint or results file that does not fit.
+  // (after flushing output), InputError for a checkpoint or results file that does not fit,
+  // and, before anything is written, for an output that is one of the run's inputs or cannot
+  // be written (check_run_files).
   RunSummary run(const RunOptions& options);
 
   // Seconds spent per system (system_names() order) since the last reset.

@@ -300,13 +300,16 @@ struct H5Output::Impl {
   }
 };
 
+std::string xdmf_path_for(const std::string& path) {
+  return std::filesystem::path(path).replace_extension(".xdmf").string();
+}
+
 H5Output::H5Output(const std::string& path, const RunMetadata& meta) : impl_(new Impl) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Impl& m = *impl_;
   m.path = path;
   const std::filesystem::path fs_path(path);
-  std::filesystem::path xdmf = fs_path;
-  xdmf.replace_extension(".xdmf");
+  const std::filesystem::path xdmf = xdmf_path_for(path);
   if (xdmf == fs_path) {
     throw InputError("results file '" + path + "' must not have the extension .xdmf: the XDMF "
                      "index is written beside it under that name");
@@ -371,9 +374,7 @@ H5Output::H5Output(const std::string& path, Append) : impl_(new Impl) {
   m.path = path;
   m.append = true;
   const std::filesystem::path fs_path(path);
-  std::filesystem::path xdmf = fs_path;
-  xdmf.replace_extension(".xdmf");
-  m.xdmf_path = xdmf.string();
+  m.xdmf_path = xdmf_path_for(path);
   m.h5_name = fs_path.filename().string();
   std::error_code error;
   if (!std::filesystem::is_regular_file(fs_path, error))

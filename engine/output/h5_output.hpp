@@ -10,6 +10,9 @@
 
 namespace gouge {
 
+// The XDMF index written beside results file `path`: its extension replaced by .xdmf.
+std::string xdmf_path_for(const std::string& path);
+
 struct RunMetadata {
   std::string scene_path;
   std::string scene_text;

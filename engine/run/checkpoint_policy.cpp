@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "engine/errors.hpp"
 #include "engine/run/run_output.hpp"
 #include "engine/simulation.hpp"
 
@@ -46,15 +45,6 @@ CheckpointPolicy::CheckpointPolicy(const SceneSpec& spec, const World& w, const 
           : !spec.checkpoint.file.empty()   ? spec.checkpoint.file
           : !opt.output_path.empty()        ? default_checkpoint_path(opt.output_path)
                                             : std::string();
-  if (path_.empty()) return;
-  const std::filesystem::path cp(path_);
-  const auto dir = cp.has_parent_path() ? cp.parent_path() : std::filesystem::path(".");
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec))
-    throw InputError("checkpoint file '" + path_ + "': directory '" + dir.string() +
-                     "' does not exist");
-  if (absolute_or_empty(path_) == header_.results_path)
-    throw InputError("checkpoint file '" + path_ + "' is the results file");
 }
 
 bool CheckpointPolicy::due(Step done, Step steps, Clock::time_point now) const {

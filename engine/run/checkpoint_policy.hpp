@@ -21,8 +21,7 @@ class CheckpointPolicy {
   using Clock = std::chrono::steady_clock;
 
   // The header of this run's checkpoints (build, scene, world, results file, dt, threads) and
-  // their path. Throws InputError if the checkpoint's directory does not exist or it is the
-  // results file.
+  // their path (check_run_files checks it against the run's other files).
   CheckpointPolicy(const SceneSpec& spec, const World& world, const RunOptions& options);
 
   // What a checkpoint of this run must fit (read_checkpoint's `expected`).
