@@ -76,11 +76,22 @@ struct TempDir {
   ~TempDir() { std::filesystem::remove_all(path); }
 };
 
-// Runs the gouge binary with arguments; returns the exit code; output goes to `log`.
-inline int run_gouge(const std::string& args, const std::filesystem::path& log) {
-  const std::string cmd = std::string(GOUGE_BINARY) + " " + args + " > '" + log.string() + "' 2>&1";
+// Runs the gouge binary with arguments and `redirect` (shell redirections); the exit code.
+inline int run_gouge_redirected(const std::string& args, const std::string& redirect) {
+  const std::string cmd = std::string(GOUGE_BINARY) + " " + args + " " + redirect;
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Runs the gouge binary with arguments; returns the exit code; output goes to `log`.
+inline int run_gouge(const std::string& args, const std::filesystem::path& log) {
+  return run_gouge_redirected(args, "> '" + log.string() + "' 2>&1");
+}
+
+// The same with standard output to `out` and standard error to `err`.
+inline int run_gouge(const std::string& args, const std::filesystem::path& out,
+                     const std::filesystem::path& err) {
+  return run_gouge_redirected(args, "> '" + out.string() + "' 2> '" + err.string() + "'");
 }
 
 }  // namespace gouge::test
