@@ -218,7 +218,7 @@ TEST_SUITE("checkpoint") {
                     "is the scene file " + quoted(s.scene)});
   }
 
-  TEST_CASE("--checkpoint equal to -o exits 2, also through a link") {
+  TEST_CASE("--checkpoint equal to -o exits 2 and so does a link to -o") {
     Setup s("ck_results");
     const fs::path out = s.dir.path / "r.h5";
     expect_refused(s, "run " + s.q(s.scene) + " -q -o " + s.q(out) + " --checkpoint " + s.q(out),
