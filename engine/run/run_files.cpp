@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The run's files: what it reads and writes, and the checks that no output is an input.
 #include "engine/run/run_files.hpp"
 

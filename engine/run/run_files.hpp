@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The files a run reads and writes, checked before anything is opened for writing.
 #pragma once
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Outputs that are inputs, end to end: a results file, XDMF index or checkpoint (or its .prev or
 // .tmp) that is the scene, a mesh, the checkpoint resumed from or another output, by name or
 // by a hard or symbolic link, and an output directory that cannot be written, exit 2 naming
