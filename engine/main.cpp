@@ -8,7 +8,9 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <algorithm>
 #include <array>
+#include <charconv>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -18,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
@@ -228,6 +231,22 @@ int run_main(int argc, char** argv) {
   std::string output, resume_from, checkpoint;
   std::optional<std::int64_t> stop_after;
   int threads = 0;
+  // Threads: 0 (all cores) up to 4 x the hardware threads (a higher count only oversubscribes).
+  const int max_threads = 4 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const CLI::Validator thread_count(
+      [max_threads](std::string& text) -> std::string {
+        int value = -1;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        const std::string shown = text.size() > 40 ? text.substr(0, 40) + "..." : text;
+        if (ec != std::errc() || end != text.data() + text.size())
+          return "wants a whole number of threads, 0 (all cores) to " + std::to_string(max_threads) +
+                 ", not '" + shown + "'";
+        if (value < 0 || value > max_threads)
+          return shown + " is out of range: 0 (all cores) to " + std::to_string(max_threads) +
+                 " (4 x this machine's " + std::to_string(max_threads / 4) + " hardware threads)";
+        return "";
+      },
+      "0 to " + std::to_string(max_threads));
   bool json = false, dot = false, quiet = false;
   auto add_common = [&](CLI::App* sub) {
     sub->add_option("scene", scene, "scene file (TOML)")->required();
@@ -236,7 +255,7 @@ int run_main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a scene");
   add_common(run);
   run->add_option("-o,--output", output, "results file (HDF5; default from the scene)");
-  run->add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads", threads, "worker threads (0: all cores)")->check(thread_count);
   run->add_flag("-q,--quiet", quiet, "no progress lines");
   long long max_steps = -1;
   run->add_option("--max-steps", max_steps, "stop after this many steps (profiling, smoke runs)")
@@ -255,8 +274,7 @@ int run_main(int argc, char** argv) {
       "resume", "continue a run from a checkpoint (its scene and --set, its results file)");
   resume->add_option("checkpoint", resume_from, "checkpoint file (HDF5)")->required();
   resume->add_option("-o,--output", output, "results file to continue (default: the run's)");
-  resume->add_option("--threads", threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  resume->add_option("--threads", threads, "worker threads (0: all cores)")->check(thread_count);
   resume->add_flag("-q,--quiet", quiet, "no progress lines");
   add_run_options(resume);
   auto* check = app.add_subcommand("check", "validate and build a scene without stepping");
@@ -331,6 +349,10 @@ int run_main(int argc, char** argv) {
     }
     // --threads wins over the scene's run.threads; 0 in both: all cores.
     const int wanted = threads > 0 ? threads : spec.run.threads;
+    if (wanted > max_threads)
+      throw InputError(spec.path + ": run.threads = " + std::to_string(wanted) +
+                       " is out of range: 0 (all cores) to " + std::to_string(max_threads) +
+                       " (4 x this machine's " + std::to_string(max_threads / 4) + " hardware threads)");
     const int nthreads = wanted > 0 ? wanted : static_cast<int>(tbb::info::default_concurrency());
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(nthreads));

@@ -134,3 +134,30 @@ TEST_SUITE("bad_input") {
     CHECK(gouge::test::slurp(tmp.path / "d.log").find("no_such_checkpoint.h5") != std::string::npos);
   }
 }
+
+TEST_SUITE("bad_input") {
+  TEST_CASE("a thread count that is not a whole number from 0 to 4 x the hardware threads exits 2 and writes nothing") {
+    gouge::test::TempDir dir("gouge_bad_threads");
+    const std::string scene = std::string(GOUGE_SOURCE_DIR) + "/scenarios/verification/hertz.toml";
+    const std::string huge(300, '9');
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--threads abc", "wants a whole number of threads"},
+        {"--threads 1.5", "wants a whole number of threads"},
+        {"--threads 99999", "is out of range: 0 (all cores) to"},
+        {"--threads -3", "is out of range: 0 (all cores) to"},
+        {"--threads " + huge, "wants a whole number of threads"},
+        {"--set run.threads=500", "run.threads = 500 is out of range: 0 (all cores) to"},
+    };
+    for (const auto& [args, expect] : cases) {
+      const fs::path out = dir.path / "o.h5", so = dir.path / "stdout.log", se = dir.path / "stderr.log";
+      const int rc = gouge::test::run_gouge("run " + scene + " " + args + " --max-steps 1 -q -o " + out.string(), so, se);
+      const std::string err = gouge::test::slurp(se);
+      INFO(args, " -> ", err);
+      CHECK(rc == 2);
+      CHECK(err.find(expect) != std::string::npos);
+      CHECK(err.size() < 400);  // the 300-digit count is cut in the message
+      CHECK(gouge::test::slurp(so).empty());
+      CHECK_FALSE(fs::exists(out));
+    }
+  }
+}
