@@ -115,7 +115,8 @@ inline constexpr Key kRun[] = {
     {"allow_unstable_dt", type::boolean, "", "false",
      "accept a `dt` above the critical step"},
     {"threads", type::integer, "≥ 0", "0 (all cores)",
-     "worker threads; `gouge run --threads N` wins over it"},
+     "worker threads, at most 4 x the machine's hardware threads (checked when the run starts); "
+     "`gouge run --threads N` wins over it"},
     {"progress_interval", type::time, "≥ 0", "2 s", "wall-clock time between progress lines"},
     {"stop_on_balance_error", type::number, "> 0", "off",
      "stop with exit 3 when the energy balance error (`/energy/balance_error`, checked on the "
