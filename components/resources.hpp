@@ -6,7 +6,6 @@
 // system writes during a step (the mesh, the tables): declaring them documents the read and
 // adds no edge; the run loop changes the stage tables only between steps.
 #pragma once
-#include <array>
 #include <string_view>
 
 namespace gouge::res {
@@ -53,7 +52,7 @@ struct Resource {
   std::string_view what;
 };
 
-inline constexpr std::array<Resource, 29> kCatalogue = {{
+inline constexpr Resource kCatalogue[] = {
     {node_position, false, "current node positions (NodeStore::position)"},
     {node_velocity, false, "node velocities v_{n-1/2} -> v_{n+1/2}"},
     {node_mass, true, "lumped masses and their inverses"},
@@ -83,7 +82,7 @@ inline constexpr std::array<Resource, 29> kCatalogue = {{
     {probe_samples, false, "probe values"},
     {sensor_samples, false, "sensor values"},
     {guard_state, false, "what the guards found"},
-}};
+};
 
 // The catalogue entry of a name, or nullptr.
 constexpr const Resource* find(std::string_view name) {

@@ -266,7 +266,6 @@ Plan Registry::plan(const SceneSpec& spec, const BuiltScene& built) const {
     PlanInput in{spec, built, p.facts};
     SystemPlan s = row.plan(in);
     p.choices.push_back({s.label.empty() ? row.name : s.label, s.in, s.reason});
-    p.in.push_back(s.in);
     if (s.in && row.channel) p.channels.push_back(*row.channel);
   }
   return p;
@@ -277,7 +276,7 @@ std::vector<std::unique_ptr<System>> Registry::make(const Plan& plan, World& wor
   std::vector<std::unique_ptr<System>> out;
   const MakeInput in{world, spec, built, plan.facts, plan.channels};
   for (std::size_t k = 0; k < rows_.size(); ++k)
-    if (plan.in[k]) out.push_back(rows_[k].make(in));
+    if (plan.choices[k].active) out.push_back(rows_[k].make(in));
   return out;
 }
 

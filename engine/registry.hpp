@@ -69,8 +69,7 @@ struct SystemRow {
 
 // The outcome of planning every row, in row order.
 struct Plan {
-  std::vector<SystemChoice> choices;  // one per row
-  std::vector<bool> in;               // per row
+  std::vector<SystemChoice> choices;  // one per row, in row order (active: the row is in)
   PlanFacts facts;
   std::vector<ForceChannel> channels;  // of the rows that are in, in row order
 };

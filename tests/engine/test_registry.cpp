@@ -138,10 +138,23 @@ TEST_SUITE("engine") {
     for (const auto& r : res::kCatalogue) CHECK(res::find(r.name) == &r);
   }
 
-  TEST_CASE("every system of the standard rows declares only catalogued resources on a contact scene") {
-    // The demo fault has every force system, sensors, energy and guards.
+  TEST_CASE("the catalogue names are unique and the contact search declares its velocity read and slip writes") {
+    for (const auto& a : res::kCatalogue) {
+      int same = 0;
+      for (const auto& b : res::kCatalogue) same += a.name == b.name;
+      CHECK(same == 1);
+    }
+    // The demo fault has every force system, sensors, energy and guards; building it checks every
+    // declaration against the catalogue. The search reads the velocity (its margin) and carries the
+    // slip state into the new pair list: both were once undeclared.
     auto sim = test::load_sim("demo.toml", {"fault.particles=4"});
-    CHECK_NOTHROW(check_access(sim->graph_specs()));
+    const auto specs = sim->graph_specs();
+    const auto search = std::find_if(specs.begin(), specs.end(), [](const GraphNodeSpec& s) { return s.name == "contact_search"; });
+    REQUIRE(search != specs.end());
+    const auto has = [](const std::vector<std::string>& v, const char* r) { return std::find(v.begin(), v.end(), r) != v.end(); };
+    CHECK(has(search->access.reads, res::node_velocity));
+    CHECK(has(search->access.writes, res::contact_slip));
+    CHECK(has(search->access.writes, res::contact_slots));
   }
 
   TEST_CASE("rows are unique by name and order and need a plan and a factory") {
