@@ -7,26 +7,20 @@
 #include <doctest/doctest.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <set>
 
-#include "tests/support.hpp"
+#include "tests/refusal.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-// A scene with one body meshed from a file beside it, in a fresh directory; logs go to a
-// directory of their own, so that the scene's directory holds only what the run writes.
-struct Setup {
-  gouge::test::TempDir dir, logs;
+// A scene with one body meshed from a file beside it, in a sandbox of its own.
+struct Setup : gouge::test::Sandbox {
   fs::path scene, mesh;
-  int runs = 0;
 
-  explicit Setup(const std::string& tag) : dir("paths_" + tag), logs("paths_log_" + tag) {
+  explicit Setup(const std::string& tag) : Sandbox("paths_" + tag) {
     scene = dir.path / "scene.toml";
     mesh = dir.path / "mesh.msh";
     fs::copy_file(fs::path(GOUGE_SOURCE_DIR) / "tests/data/meshes/square_v41.msh", mesh);
@@ -35,69 +29,9 @@ struct Setup {
                             "poisson = 0.3\n[[body]]\nname = \"b\"\nmaterial = \"m\"\n"
                             "shape = \"mesh\"\nfile = \"mesh.msh\"\nscale = \"1 mm\"\n";
   }
-  std::string q(const fs::path& p) const { return "'" + p.string() + "'"; }
-  // `gouge ARGS` with stdout and stderr apart; the exit code.
-  int gouge(const std::string& args, std::string& out, std::string& err) {
-    const fs::path o = logs.path / (std::to_string(++runs) + ".out");
-    const fs::path e = logs.path / (std::to_string(runs) + ".err");
-    const int rc = gouge::test::run_gouge(args, o, e);
-    out = gouge::test::slurp(o);
-    err = gouge::test::slurp(e);
-    return rc;
-  }
-  // A run that must work (the fixtures of the refusals): exit 0.
-  void run_ok(const std::string& args) {
-    std::string out, err;
-    const int rc = gouge(args, out, err);
-    INFO(args << "\n" << err);
-    REQUIRE(rc == 0);
-  }
 };
 
-// Every file under `dir` (links as themselves) with its bytes and modification time.
-struct Listing {
-  std::set<std::string> names;
-  std::map<std::string, std::string> bytes;
-  std::map<std::string, fs::file_time_type> mtime;
-};
-
-Listing listing(const fs::path& dir) {
-  Listing l;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string name = fs::relative(e.path(), dir).string();
-    l.names.insert(name);
-    if (e.is_symlink() || !e.is_regular_file()) continue;
-    l.bytes[name] = gouge::test::slurp(e.path());
-    l.mtime[name] = fs::last_write_time(e.path());
-  }
-  return l;
-}
-
-// `gouge ARGS` in `s` must exit 2 with every one of `names` in its message on standard error
-// (nothing on standard output), create no file and leave every file's bytes and modification
-// time as they were. The files' times are set an hour back first, so that a rewrite within
-// the clock's resolution still shows.
-void expect_refused(Setup& s, const std::string& args, const std::vector<std::string>& names) {
-  for (const auto& e : fs::recursive_directory_iterator(s.dir.path))
-    if (!e.is_symlink() && e.is_regular_file())
-      fs::last_write_time(e.path(), fs::last_write_time(e.path()) - std::chrono::hours(1));
-  const Listing before = listing(s.dir.path);
-  std::string out, err;
-  const int rc = s.gouge(args, out, err);
-  INFO("gouge " << args << "\nstderr: " << err << "\nstdout: " << out);
-  CHECK(rc == 2);
-  for (const auto& n : names) CHECK_MESSAGE(err.find(n) != std::string::npos, n);
-  CHECK(err.find("error") != std::string::npos);
-  CHECK(out.find("error") == std::string::npos);
-  CHECK(err.size() < 2000);
-  const Listing after = listing(s.dir.path);
-  CHECK(after.names == before.names);  // no file created (nor removed)
-  for (const auto& [name, bytes] : before.bytes) {
-    INFO(name);
-    CHECK(after.bytes.at(name) == bytes);
-    CHECK(after.mtime.at(name) == before.mtime.at(name));
-  }
-}
+using gouge::test::expect_refused;
 
 // "results file 'OUT' is the scene file 'SCENE'": the two paths of a clash, as quoted.
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
