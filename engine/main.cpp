@@ -276,6 +276,9 @@ int run_main(int argc, char** argv) {
   resume->add_option("-o,--output", output, "results file to continue (default: the run's)");
   resume->add_option("--threads", threads, "worker threads (0: all cores)")->check(thread_count);
   resume->add_flag("-q,--quiet", quiet, "no progress lines");
+  bool allow_other_build = false;
+  resume->add_flag("--allow-other-build", allow_other_build,
+                   "continue a checkpoint of another gouge build (not bitwise; noted in /meta)");
   add_run_options(resume);
   auto* check = app.add_subcommand("check", "validate and build a scene without stepping");
   add_common(check);
@@ -323,7 +326,7 @@ int run_main(int argc, char** argv) {
       expected.scene_path = spec.path;
       expected.overrides = spec.overrides;
       expected.scene_hash = scene_hash(spec);
-      check_checkpoint_fits(resume_from, *from, expected);
+      check_checkpoint_fits(resume_from, *from, expected, allow_other_build);
     }
     if (graph->parsed()) {
       const Simulation sim(spec);
@@ -363,6 +366,7 @@ int run_main(int argc, char** argv) {
                       : !spec.output.file.empty()         ? spec.output.file
                                                           : spec.name + ".h5";
     opt.resume_from = resume_from;
+    opt.allow_other_build = allow_other_build;
     opt.checkpoint_path = checkpoint;
     opt.stop = &g_stop;
     opt.stop_after = stop_after;

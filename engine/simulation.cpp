@@ -164,11 +164,14 @@ RunSummary Simulation::run(const RunOptions& opt) {
   StageMachine stages(built_.stages, spec_.output, w, rates_);
   RunCursor cur;  // the state of the sessions before (a resumed run's)
   if (!opt.resume_from.empty()) {
-    read_checkpoint(opt.resume_from, checkpoints.header(), w, cur);
+    const CheckpointHeader from =
+        read_checkpoint(opt.resume_from, checkpoints.header(), w, cur, opt.allow_other_build);
     energy_scale_ = cur.energy_scale;
     stages.resume(cur, opt.resume_from);
     output.resume(opt.output_path, checkpoints.header().scene_hash, cur,
                   opt.resume_from + " at step " + std::to_string(w.clock.step));
+    if (from.build != checkpoints.header().build)
+      output.note_other_build(from.build, checkpoints.header().build, w.clock.step);
     spdlog::info("resuming at step {} (t = {:.6g} s) from {}", w.clock.step, w.clock.time(),
                  opt.resume_from);
   } else {

@@ -33,6 +33,8 @@ struct RunOptions {
   // Continue the run from this checkpoint (written by this build for this scene): the state
   // is restored and the results file (output_path) is continued from the checkpoint's row.
   std::string resume_from;
+  // Continue from a checkpoint of another build too (not bitwise; noted in the results' /meta).
+  bool allow_other_build = false;
   // Polled after every step; when it becomes true the run stops cleanly: the step in progress
   // finishes, a checkpoint is written, the results file is flushed (SIGINT/SIGTERM).
   const std::atomic<bool>* stop = nullptr;

@@ -2,9 +2,13 @@
 // Checkpoint files with the HDF5 C API. One list of the world's evolving state
 // (visit_world_state) drives both the writer and the reader, so the two cannot drift apart.
 //
-// Layout: attributes on / (format, build, scene_path, scene_hash, world_hash, results_path,
+// Layout: a 512-byte user block, the seal (seal.hpp: magic line, length, XXH64 of the rest),
+// then HDF5: attributes on / (format, build, scene_path, scene_hash, world_hash, results_path,
 // step, time, dt, threads); /header/{scene_text, overrides}; /state/... one 1-D dataset per
 // column or scalar of the world (names as in visit_world_state); /run/... the cursor.
+// The reader checks the seal on the bytes it read, has HDF5 parse those bytes from memory,
+// then checks what a checksum cannot (validate_state): every floating value finite where the
+// run keeps it finite, sizes that fit the scene's world, indices and counts in range.
 #include "engine/checkpoint/checkpoint.hpp"
 
 #include <fcntl.h>
@@ -12,13 +16,17 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string_view>
 #include <type_traits>
 
+#include "engine/checkpoint/seal.hpp"
+#include "engine/checkpoint/validate.hpp"
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/output/h5_handle.hpp"
 
 namespace gouge {
@@ -28,7 +36,7 @@ namespace {
 namespace fs = std::filesystem;
 using h5::Handle;
 
-constexpr const char* kFormat = "gouge checkpoint 1";
+constexpr const char* kFormat = kSealMagic;  // also the format attribute on /
 
 template <class T>
 struct H5Of;
@@ -171,11 +179,11 @@ struct File {
 
   [[noreturn]] void io_fail(const std::string& what) const {
     const std::string detail = h5::error_detail();
-    throw std::runtime_error("checkpoint '" + path + "': " + what + " failed" +
+    throw std::runtime_error("checkpoint " + quote_cut(path) + ": " + what + " failed" +
                              (detail.empty() ? std::string() : " (" + detail + ")"));
   }
   [[noreturn]] void bad(const std::string& what) const {
-    throw InputError("checkpoint '" + path + "': " + what);
+    throw InputError("checkpoint " + quote_cut(path) + ": " + what);
   }
   Handle string_type() const {
     Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -254,6 +262,7 @@ struct Writer : File {
 
 struct Reader : File {
   hid_t group = H5I_INVALID_HID;
+  std::string where;  // the group's name and a slash, for messages
 
   Handle open_group(const char* name) const {
     if (H5Lexists(file.get(), name, H5P_DEFAULT) <= 0) bad(std::string("has no group ") + name);
@@ -269,34 +278,52 @@ struct Reader : File {
     // Each level must exist before the next is looked up (HDF5 fails on a missing one).
     for (std::size_t s = name.find('/'); s != std::string::npos; s = name.find('/', s + 1))
       if (H5Lexists(group, name.substr(0, s).c_str(), H5P_DEFAULT) <= 0)
-        bad("has no group " + name.substr(0, s));
-    if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) bad("has no dataset " + name);
+        bad("has no group " + where + name.substr(0, s));
+    if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) bad("has no dataset " + where + name);
     Handle ds(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!ds.valid()) bad("cannot open dataset " + name);
+    if (!ds.valid()) bad("cannot open dataset " + where + name);
     Handle type(H5Dget_type(ds.get()), H5Tclose);
     if (!type.valid() || H5Tget_class(type.get()) != H5Tget_class(H5Of<T>::file()) ||
         H5Tget_size(type.get()) != sizeof(T) ||
         (std::is_integral_v<T> && H5Tget_sign(type.get()) != H5Tget_sign(H5Of<T>::file())))
-      bad("dataset " + name + " has the wrong type");
+      bad("dataset " + where + name + " has the wrong type");
     Handle space(H5Dget_space(ds.get()), H5Sclose);
     hsize_t dims = 0;
     if (!space.valid() || H5Sget_simple_extent_ndims(space.get()) != 1 ||
         H5Sget_simple_extent_dims(space.get(), &dims, nullptr) < 0)
-      bad("dataset " + name + " is not a 1-D array");
+      bad("dataset " + where + name + " is not a 1-D array");
     if (dims > (hsize_t{1} << 34) || H5Dget_storage_size(ds.get()) < dims * sizeof(T))
-      bad("dataset " + name + " is truncated or corrupt (" + std::to_string(dims) + " values)");
+      bad("dataset " + where + name + " is truncated or corrupt (" + std::to_string(dims) + " values)");
     return {std::move(ds), static_cast<std::size_t>(dims)};
   }
 
   template <class T>
   void read_into(const Handle& ds, const std::string& name, T* data, std::size_t count) const {
     if (count > 0 && H5Dread(ds.get(), H5Of<T>::memory(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-      bad("cannot read dataset " + name);
+      bad("cannot read dataset " + where + name);
+    if constexpr (std::is_floating_point_v<T>) check_finite(name, data, count);
+  }
+  // Every floating value is finite, but for the few the run keeps non-finite on purpose: the
+  // energy reference before the first sample (NaN), a staged load's start before its stage
+  // and the guards' smallest step ratio before the first check (+infinity).
+  void check_finite(const std::string& name, const double* v, std::size_t n) const {
+    const std::string full = where + name;
+    const bool nan_ok = full == "/state/energy/initial_total";
+    const bool inf_ok = full == "/state/constraint/start" || full == "/state/traction/start" ||
+                        full == "/state/guards/smallest_step_ratio";
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::isfinite(v[i]) || (nan_ok && std::isnan(v[i])) ||
+          (inf_ok && std::isinf(v[i]) && v[i] > 0))
+        continue;
+      bad("dataset " + full + " holds " + (std::isnan(v[i]) ? "NaN" : v[i] > 0 ? "+inf" : "-inf") +
+          (n > 1 ? " at index " + std::to_string(i) : std::string()) +
+          ": not a state a run can continue from (the file is corrupt)");
+    }
   }
   template <class T>
   void scalar(const std::string& name, T& x) const {
     auto [ds, n] = open<T>(name);
-    if (n != 1) bad("dataset " + name + " has " + std::to_string(n) + " values, expected 1");
+    if (n != 1) bad("dataset " + where + name + " has " + std::to_string(n) + " values, expected 1");
     read_into(ds, name, &x, 1);
   }
   template <class T>
@@ -305,7 +332,7 @@ struct Reader : File {
     constexpr std::size_t k = ColumnOf<T>::width;
     auto [ds, n] = open<S>(name);
     if (n != v.size() * k)
-      bad("dataset " + name + " has " + std::to_string(n) + " values, the scene's world has " +
+      bad("dataset " + where + name + " has " + std::to_string(n) + " values, the scene's world has " +
           std::to_string(v.size() * k) + ": it was written for another scene");
     read_into(ds, name, reinterpret_cast<S*>(v.data()), n);
   }
@@ -314,7 +341,7 @@ struct Reader : File {
     using S = typename ColumnOf<T>::Scalar;
     constexpr std::size_t k = ColumnOf<T>::width;
     auto [ds, n] = open<S>(name);
-    if (n % k != 0) bad("dataset " + name + " has " + std::to_string(n) + " values, not rows of " + std::to_string(k));
+    if (n % k != 0) bad("dataset " + where + name + " has " + std::to_string(n) + " values, not rows of " + std::to_string(k));
     v.resize(n / k);
     read_into(ds, name, reinterpret_cast<S*>(v.data()), n);
   }
@@ -382,7 +409,11 @@ void write_checkpoint(const std::string& path, const CheckpointHeader& header, c
   {
     Writer w;
     w.path = tmp;
-    w.file = Handle(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    // Room for the seal before the HDF5 superblock (filled in once the file is closed).
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    if (!fcpl.valid() || H5Pset_userblock(fcpl.get(), kSealBytes) < 0)
+      w.io_fail("setting the user block");
+    w.file = Handle(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose);
     if (!w.file.valid()) w.io_fail("creating the file");
     w.attribute("format", std::string(kFormat));
     w.attribute("build", header.build);
@@ -413,6 +444,7 @@ void write_checkpoint(const std::string& path, const CheckpointHeader& header, c
     if (H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL) < 0) w.io_fail("flushing");
     w.file.reset();
   }
+  seal_file(tmp);
   fsync_path(tmp, false);
   std::error_code ec;
   if (fs::exists(path, ec)) {
@@ -430,24 +462,24 @@ void write_checkpoint(const std::string& path, const CheckpointHeader& header, c
 
 namespace {
 
-Reader open_checkpoint(const std::string& path) {
+// HDF5 opens the bytes whose seal was checked, from memory: the file is read once, and what
+// HDF5 parses is what was checked (not a file that may have changed since).
+Reader open_image(const std::string& path, const std::vector<unsigned char>& bytes) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Reader r;
   r.path = path;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) r.bad("does not exist");
-  if (H5Fis_hdf5(path.c_str()) <= 0) r.bad("is not an HDF5 file");
-  r.file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!r.file.valid()) r.bad("cannot be opened (" + h5::error_detail() + ")");
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.valid() || H5Pset_fapl_core(fapl.get(), 1 << 20, 0) < 0 ||
+      H5Pset_file_image(fapl.get(), const_cast<unsigned char*>(bytes.data()), bytes.size()) < 0)
+    r.io_fail("preparing to read");
+  r.file = Handle(H5Fopen("checkpoint image", H5F_ACC_RDONLY, fapl.get()), H5Fclose);
+  if (!r.file.valid()) r.bad("cannot be opened as HDF5 (" + h5::error_detail() + ")");
   if (H5Aexists(r.file.get(), "format") <= 0 || r.attribute("format") != kFormat)
     r.bad("is not a gouge checkpoint (format '" + std::string(kFormat) + "')");
   return r;
 }
 
-}  // namespace
-
-CheckpointHeader read_checkpoint_header(const std::string& path) {
-  Reader r = open_checkpoint(path);
+CheckpointHeader read_header(Reader& r) {
   CheckpointHeader h;
   h.build = r.attribute("build");
   h.scene_path = r.attribute("scene_path");
@@ -457,85 +489,76 @@ CheckpointHeader read_checkpoint_header(const std::string& path) {
   h.step = r.number<std::int64_t>("step");
   h.time = r.number<double>("time");
   h.dt = r.number<double>("dt");
-  h.threads = static_cast<int>(r.number<std::int64_t>("threads"));
+  const auto threads = r.number<std::int64_t>("threads");
+  if (threads < 0 || threads > (1 << 20)) r.bad("its thread count " + std::to_string(threads) + " is out of range");
+  h.threads = static_cast<int>(threads);
   Handle g = r.open_group("/header");
   r.group = g.get();
+  r.where = "/header/";
   const auto text = r.strings("scene_text", 1);
   if (text.size() != 1) r.bad("has no scene text");
   h.scene_text = text[0];
   h.overrides = r.strings("overrides", 100000);
+  check_header(r.path, h);
   return h;
 }
 
-void check_checkpoint_fits(const std::string& path, const CheckpointHeader& h,
-                           const CheckpointHeader& expected) {
+}  // namespace
+
+CheckpointHeader read_checkpoint_header(const std::string& path) {
+  const std::vector<unsigned char> bytes = read_sealed(path);
+  Reader r = open_image(path, bytes);
+  return read_header(r);
+}
+
+bool check_checkpoint_fits(const std::string& path, const CheckpointHeader& h,
+                           const CheckpointHeader& expected, bool allow_other_build) {
   File r;
   r.path = path;
-  if (h.build != expected.build)
-    r.bad("was written by gouge " + h.build + ", this is gouge " + expected.build +
-          ": a bitwise continuation needs the build that wrote it (or start the run again)");
+  const bool other_build = h.build != expected.build;
+  if (other_build && !allow_other_build)
+    r.bad("was written by gouge " + cut(h.build, 120) + ", this is gouge " + expected.build +
+          ": a bitwise continuation needs the build that wrote it (or start the run again, or "
+          "continue it, not bitwise, with gouge resume --allow-other-build)");
   if (h.scene_hash != expected.scene_hash) {
     auto list = [](const std::vector<std::string>& o) {
       std::string s;
       for (const auto& x : o) s += " --set " + x;
-      return s.empty() ? std::string(" (no --set)") : s;
+      return s.empty() ? std::string(" (no --set)") : cut(s, 400);
     };
-    r.bad("was written for scene '" + h.scene_path + "'" + list(h.overrides) + " (hash " +
-          h.scene_hash + "); the scene given, '" + expected.scene_path + "'" +
+    r.bad("was written for scene " + quote_cut(h.scene_path) + list(h.overrides) + " (hash " +
+          cut(h.scene_hash, 40) + "); the scene given, " + quote_cut(expected.scene_path) +
           list(expected.overrides) + ", hashes to " + expected.scene_hash +
           ": resume only with the same scene text and overrides");
   }
   if (!expected.world_hash.empty() && (h.dt != expected.dt || h.world_hash != expected.world_hash))
     r.bad("the scene now builds a different world (fingerprint " + expected.world_hash +
-          ", checkpoint " + h.world_hash + "): has a mesh file it reads changed?");
+          ", checkpoint " + cut(h.world_hash, 40) + "): has a mesh file it reads changed?" +
+          (other_build ? " (or does this build, not the one that wrote it, build it differently?)"
+                       : ""));
+  return other_build;
 }
 
-void read_checkpoint(const std::string& path, const CheckpointHeader& expected, World& world,
-                     RunCursor& cursor) {
-  const CheckpointHeader h = read_checkpoint_header(path);
-  check_checkpoint_fits(path, h, expected);
-  Reader r = open_checkpoint(path);
+CheckpointHeader read_checkpoint(const std::string& path, const CheckpointHeader& expected,
+                                 World& world, RunCursor& cursor, bool allow_other_build) {
+  const std::vector<unsigned char> bytes = read_sealed(path);
+  Reader r = open_image(path, bytes);
+  const CheckpointHeader h = read_header(r);
+  check_checkpoint_fits(path, h, expected, allow_other_build);
   {
     Handle g = r.open_group("/state");
     r.group = g.get();
+    r.where = "/state/";
     visit_world_state(world, r);
   }
   {
     Handle g = r.open_group("/run");
     r.group = g.get();
+    r.where = "/run/";
     visit_cursor(cursor, r);
   }
-  if (world.clock.step != h.step) r.bad("its step counter disagrees with its header");
-  // The contact pairs must index the world (a corrupt file must not send a kernel off bounds).
-  auto& p = world.pairs;
-  const std::size_t np = p.a.size();
-  // The slip column is empty when the search keeps no friction state (frictionless contact).
-  if (p.b.size() != np || p.slip.size() != (world.contact.keeps_slip ? np : 0) ||
-      p.law.size() != np || p.interface.size() != np ||
-      p.b_side.size() != np || p.node_slots.slot.size() != 6 * np)
-    r.bad("its contact pair columns have different lengths");
-  const auto ne = static_cast<std::int64_t>(world.elements.size());
-  const auto nl = static_cast<std::int64_t>(world.contact_laws.penalty.size());
-  const auto ni = static_cast<std::int64_t>(world.interfaces.size());
-  for (std::size_t k = 0; k < np; ++k)
-    if (p.a[k] < 0 || p.a[k] >= ne || p.b[k] < 0 || p.b[k] >= ne || p.law[k] < 0 ||
-        p.law[k] >= nl || p.interface[k] < -1 || p.interface[k] >= ni)
-      r.bad("contact pair " + std::to_string(k) + " does not fit the world");
-  const auto& off = p.node_slots.offset;
-  if (!off.empty()) {
-    if (off.front() != 0 || static_cast<std::size_t>(off.back()) != 6 * np)
-      r.bad("its pair slot lists are inconsistent");
-    for (std::size_t i = 1; i < off.size(); ++i)
-      if (off[i] < off[i - 1]) r.bad("its pair slot lists are inconsistent");
-  } else if (np > 0) {
-    r.bad("has contact pairs but the scene has no contact");
-  }
-  for (auto s : p.node_slots.slot)
-    if (s < 0 || static_cast<std::size_t>(s) >= 6 * np) r.bad("its pair slot lists are inconsistent");
-  p.slot_fx.assign(6 * np, 0.0);
-  p.slot_fy.assign(6 * np, 0.0);
-  if (cursor.rows < 0 || cursor.snapshots < 0 || cursor.stage < 0)
-    r.bad("its run cursor is corrupt");
+  check_state(path, h, world, cursor);
+  return h;
 }
 
 }  // namespace gouge

@@ -43,25 +43,33 @@ struct CheckpointHeader {
   int threads = 0;                     // of the writer (results do not depend on it)
 };
 
-// Writes `path` + ".tmp", fsyncs it, keeps the existing `path` as previous_checkpoint_path()
-// and renames the new file over `path`. Throws std::runtime_error if the file cannot be written.
+// Writes `path` + ".tmp" (a 512-byte user block, then HDF5), seals it (seal.hpp: its length
+// and an XXH64 checksum of every byte after the block, in the block), fsyncs it, keeps the
+// existing `path` as previous_checkpoint_path() and renames the new file over `path`. Throws
+// std::runtime_error if the file cannot be written.
 void write_checkpoint(const std::string& path, const CheckpointHeader& header, const World& world,
                       const RunCursor& cursor);
 
-// The header of a checkpoint. Throws InputError if `path` is not a readable gouge checkpoint.
+// The header of a checkpoint. Throws InputError, naming the file and what is wrong, if `path`
+// is not a regular file, its seal does not match its bytes (damaged, truncated, appended to,
+// an older format without a seal) or it is not a readable gouge checkpoint. HDF5 parses only
+// bytes whose checksum matched.
 CheckpointHeader read_checkpoint_header(const std::string& path);
 
 // Throws InputError, naming what differs, unless the checkpoint `found` (read from `path`) was
-// written by this build (expected.build) for this scene and overrides (expected.scene_hash);
-// the world fingerprint and dt are compared too when expected.world_hash is set. Cheap: the
-// CLI calls it before building the scene.
-void check_checkpoint_fits(const std::string& path, const CheckpointHeader& found,
-                           const CheckpointHeader& expected);
+// written for this scene and overrides (expected.scene_hash) and, unless `allow_other_build`,
+// by this build (expected.build); the world fingerprint and dt are compared too when
+// expected.world_hash is set. Returns whether it was written by another build (a continuation
+// that is not bitwise). Cheap: the CLI calls it before building the scene.
+bool check_checkpoint_fits(const std::string& path, const CheckpointHeader& found,
+                           const CheckpointHeader& expected, bool allow_other_build = false);
 
-// Checks the checkpoint against `expected` (build, scene hash, world fingerprint, dt) and
-// restores the world's evolving state and the cursor. Throws InputError, naming what differs,
-// if the checkpoint belongs to another build or scene or does not fit the world.
-void read_checkpoint(const std::string& path, const CheckpointHeader& expected, World& world,
-                     RunCursor& cursor);
+// Checks the checkpoint as above against `expected` (build unless `allow_other_build`, scene
+// hash, world fingerprint, dt), restores the world's evolving state and the cursor and checks
+// them (every floating value finite where the run keeps it so, columns of the world's sizes,
+// indices and counts in range: validate.hpp). Returns its header. Throws InputError, naming
+// the file and what is wrong; the caller has opened nothing for writing yet.
+CheckpointHeader read_checkpoint(const std::string& path, const CheckpointHeader& expected,
+                                 World& world, RunCursor& cursor, bool allow_other_build = false);
 
 }  // namespace gouge

@@ -2,6 +2,8 @@
 // The run's output: the channel table, the results file new or continued, rows, snapshots, /meta.
 #include "engine/run/run_output.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 
 #include "engine/errors.hpp"
@@ -127,6 +129,20 @@ void RunOutput::resume(const std::string& path, const std::string& scene_hash,
   out_->truncate(static_cast<std::size_t>(rows_), static_cast<std::size_t>(snapshots_));
   out_->remove_meta("failure");
   out_->set_meta("resumed_from", resumed_from);
+}
+
+void RunOutput::note_other_build(const std::string& checkpoint_build, const std::string& this_build,
+                                 Step step) {
+  const std::string note = "at step " + std::to_string(step) + " from a checkpoint of gouge " +
+                           checkpoint_build + " by gouge " + this_build;
+  spdlog::warn("continuing {}: not a bitwise continuation (--allow-other-build); noted in the "
+               "results' /meta", note);
+  if (!out_) return;
+  const std::string before = out_->meta_string("other_build_continuations");
+  out_->set_meta("bitwise_continuation", std::string("no"));
+  out_->set_meta("continued_from_build", checkpoint_build);
+  out_->set_meta("continued_by_build", this_build);
+  out_->set_meta("other_build_continuations", before.empty() ? note : before + "; " + note);
 }
 
 void RunOutput::sample(Step step, double balance_error) {

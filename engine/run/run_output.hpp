@@ -47,6 +47,13 @@ class RunOutput {
   void resume(const std::string& path, const std::string& scene_hash, const RunCursor& cursor,
               const std::string& resumed_from);
 
+  // A resumed run continued by `this_build` from a checkpoint of `checkpoint_build` (gouge
+  // resume --allow-other-build): warns, and notes in /meta that the results from `step` on are
+  // not a bitwise continuation (bitwise_continuation = "no", continued_from_build,
+  // continued_by_build, and other_build_continuations, which lists every such resume).
+  void note_other_build(const std::string& checkpoint_build, const std::string& this_build,
+                        Step step);
+
   // One time-series row: the state of step `step` (sampled by it), with its balance error.
   void sample(Step step, double balance_error);
   // A snapshot of the current state.

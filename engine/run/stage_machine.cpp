@@ -9,6 +9,7 @@
 
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 
 namespace gouge {
 
@@ -48,8 +49,13 @@ void StageMachine::resume(const RunCursor& cursor, const std::string& checkpoint
   ke_max_ = cursor.stage_ke_max;
   stage_ = static_cast<std::size_t>(cursor.stage);
   if (!stages_.empty() && stage_ >= stages_.size())
-    throw InputError("checkpoint '" + checkpoint + "': stage " + std::to_string(stage_) +
+    throw InputError("checkpoint " + quote_cut(checkpoint) + ": stage " + std::to_string(stage_) +
                      " does not exist in the scene");
+  if (!stages_.empty() && begin_.size() != stage_ + 1)
+    throw InputError("checkpoint " + quote_cut(checkpoint) + ": /run/stage_begin has " +
+                     std::to_string(begin_.size()) + " start times for stage " +
+                     std::to_string(stage_) + " (it needs " + std::to_string(stage_ + 1) +
+                     "): the file is corrupt");
   rates_ = stage_output_rates(stages_, output_, stage_, cursor.stage_first_step);
   if (!stages_.empty()) interface_ = find_interface(world_, stages_[stage_].interface);
 }

@@ -316,7 +316,8 @@ TEST_SUITE("checkpoint") {
     CHECK(test::slurp(tmp.path / "f.log").find("is not an HDF5 file") != std::string::npos);
     // The results file is not a checkpoint.
     CHECK(test::run_gouge("resume '" + out.string() + "'", tmp.path / "g.log") == 2);
-    CHECK(test::slurp(tmp.path / "g.log").find("is not a gouge checkpoint") != std::string::npos);
+    CHECK(test::slurp(tmp.path / "g.log").find("HDF5 file without the checksummed header") !=
+          std::string::npos);
     // A checkpoint file that cannot be written is refused before the run starts.
     const fs::path other = tmp.path / "other.h5";
     CHECK(test::run_gouge("run '" + kStaged + "' -q -o '" + other.string() + "' --checkpoint '" +
