@@ -104,7 +104,7 @@ set_tests_properties(accuracy_cost_smoke PROPERTIES LABELS "verification;python"
 
 # libFuzzer target for the scene reader (clang only; tools/fuzz/README.md). Built from the
 # reader's own sources, so the fuzz build does not need the rest of the engine.
-option(GOUGE_FUZZ "Build the libFuzzer target gouge_fuzz_scene (needs clang)" OFF)
+option(GOUGE_FUZZ "Build the libFuzzer targets gouge_fuzz_scene and gouge_fuzz_checkpoint (needs clang)" OFF)
 if(GOUGE_FUZZ)
   add_executable(gouge_fuzz_scene tools/fuzz/fuzz_scene.cpp engine/scene/scene_parser.cpp
                  engine/scene/toml_entry.cpp engine/scene/overrides.cpp
@@ -119,4 +119,20 @@ if(GOUGE_FUZZ)
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_scenes
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/verification)
   set_tests_properties(fuzz_scene PROPERTIES LABELS fuzz)
+  # The checkpoint reader (seal, HDF5 from memory, validation) on a world of its own: see
+  # tools/fuzz/fuzz_checkpoint.cpp. CTest runs it for 20 s on a scratch corpus in the build
+  # directory, seeded with a synthetic checkpoint the target writes there.
+  add_executable(gouge_fuzz_checkpoint tools/fuzz/fuzz_checkpoint.cpp
+                 engine/checkpoint/checkpoint.cpp engine/checkpoint/seal.cpp
+                 engine/checkpoint/validate.cpp engine/checkpoint/paths.cpp)
+  target_include_directories(gouge_fuzz_checkpoint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(gouge_fuzz_checkpoint SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_compile_options(gouge_fuzz_checkpoint PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
+  target_link_options(gouge_fuzz_checkpoint PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(gouge_fuzz_checkpoint PRIVATE ${HDF5_C_LIBRARIES})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_checkpoint_corpus)
+  add_test(NAME fuzz_checkpoint
+           COMMAND gouge_fuzz_checkpoint -max_total_time=20 -rss_limit_mb=2048 -max_len=65536
+                   ${CMAKE_CURRENT_BINARY_DIR}/fuzz_checkpoint_corpus)
+  set_tests_properties(fuzz_checkpoint PROPERTIES LABELS fuzz)
 endif()
