@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -14,6 +15,9 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <new>
 #include <map>
 #include <optional>
 #include <filesystem>
@@ -24,6 +28,7 @@
 
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/key_docs.hpp"
 #include "engine/scene/presets.hpp"
 #include "engine/scene/scene_spec.hpp"
@@ -43,6 +48,27 @@ extern "C" void on_stop_signal(int sig) {
   g_stop.store(true);
 }
 
+// While the scene is read and built (meshing and packing can take minutes) nothing polls
+// g_stop and nothing has been written: SIGINT/SIGTERM end the process at once, with a line on
+// standard error and the conventional status 128 + the signal. Only async-signal-safe calls.
+extern "C" void on_signal_during_build(int sig) {
+  const char* msg = sig == SIGINT ? "gouge: SIGINT during the build: stopped, nothing written\n"
+                                  : "gouge: SIGTERM during the build: stopped, nothing written\n";
+  std::size_t n = 0;
+  while (msg[n] != '\0') ++n;
+  [[maybe_unused]] const auto written = ::write(STDERR_FILENO, msg, n);
+  ::_exit(128 + sig);
+}
+
+void install_build_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal_during_build;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// Once the run starts (before its first file is opened): a clean stop with a checkpoint.
 // SA_RESETHAND: a second SIGINT/SIGTERM ends the process at once (the default action).
 void install_stop_handlers() {
   struct sigaction sa {};
@@ -311,8 +337,7 @@ int run_main(int argc, char** argv) {
       if (!out) throw InputError("cannot write '" + readme + "'");
       return kExitOk;
     }
-    const bool running = run->parsed() || resume->parsed();
-    if (running) install_stop_handlers();
+    install_build_handlers();
     std::optional<CheckpointHeader> from;
     if (!resume_from.empty()) from = read_checkpoint_header(resume_from);
     const SceneSpec spec = resume->parsed() ? parse_scene_file(from->scene_path, from->overrides)
@@ -375,6 +400,7 @@ int run_main(int argc, char** argv) {
     spdlog::info("{}: {} nodes, {} triangles, dt {:.4g} s ({:.3g} x limit), {} steps, {} threads",
                  spec.path, sim.world().nodes.size(), sim.world().elements.size(), sim.budget().dt,
                  sim.budget().safety(), sim.planned_steps(), nthreads);
+    install_stop_handlers();
     const RunSummary s = sim.run(opt);
     if (s.interrupted) {
       const char* why = g_signal == SIGINT    ? "SIGINT"
@@ -409,6 +435,31 @@ int run_main(int argc, char** argv) {
   }
 }
 
+// What the exception in flight is, for the handlers of last resort.
+std::string current_exception_text() {
+  const std::exception_ptr e = std::current_exception();
+  if (!e) return "no exception (std::terminate called)";
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return cut(x.what(), 2000);
+  } catch (const std::string& x) {  // Gmsh throws its messages as std::string
+    return cut(x, 2000);
+  } catch (const char* x) {
+    return x ? cut(x, 2000) : "a null C string";
+  } catch (...) {
+  }
+  return "an exception of an unknown type";
+}
+
+// An exception that cannot reach main's handler (thrown inside a library's OpenMP region, or
+// out of a noexcept function) ends the process with exit 1 and a message, not SIGABRT.
+[[noreturn]] void on_terminate() {
+  std::fputs(("gouge: internal error (terminate): " + current_exception_text() + "\n").c_str(),
+             stderr);
+  std::_Exit(1);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -416,10 +467,17 @@ int main(int argc, char** argv) {
   // `gouge ... > log` still shows a failure and reports (check, graph, keys) stay on stdout.
   spdlog::set_default_logger(spdlog::stderr_color_mt("gouge"));
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  std::set_terminate(on_terminate);
   try {
     return run_main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    spdlog::critical("out of memory (a scene too large for this machine? see run.max_elements)");
+    return 1;
   } catch (const std::exception& e) {
-    spdlog::critical("internal error: {}", e.what());
+    spdlog::critical("internal error: {}", cut(e.what(), 2000));
+    return 1;
+  } catch (...) {
+    spdlog::critical("internal error: {}", current_exception_text());
     return 1;
   }
 }
