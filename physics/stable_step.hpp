@@ -20,7 +20,10 @@ inline double highest_mode_damping(double eta, double density, double p_wave_spe
 // The element rule: altitude h over the P-wave speed c, lowered by the damping ratio zeta of
 // the highest mode as for a damped oscillator (Belytschko et al., Nonlinear Finite Elements,
 // 2000, sec. 6.2): dt = (h / c) (sqrt(1 + zeta^2) - zeta).
+// Above zeta = 1e3 the difference cancels (and zeta^2 overflows past 1e154), so the same factor
+// is taken as 1 / (sqrt(1 + zeta^2) + zeta) there.
 inline double damped_element_step(double h, double p_wave_speed, double zeta) {
+  if (zeta > 1e3) return (h / p_wave_speed) / (std::hypot(1.0, zeta) + zeta);
   return (h / p_wave_speed) * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 

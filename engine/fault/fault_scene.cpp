@@ -40,6 +40,33 @@ BodySpec generated(const std::string& name, const std::string& group, const std:
 
 }  // namespace
 
+FaultEstimate estimate_fault_elements(const FaultSpec& f) {
+  FaultEstimate est;
+  if (!f.present) return est;
+  constexpr double kPerArea = 2.31;  // triangles of side s per s^2 of area
+  const double w = f.plate_size[0], h = f.plate_size[1];
+  const double gx0 = 0.5 * (w - f.gouge_length);
+  const double rt = 0.5 * f.tooth_diameter, gap = std::max(f.min_gap, 1e-6 * f.tooth_diameter);
+  est.plates = 2 * estimate_toothed_plate_triangles(
+                       {0.0, w, -h, h, true, f.tooth_diameter, f.tooth_gap,
+                        std::max(0.0, gx0 - f.tooth_gap), f.plate_element_teeth,
+                        f.plate_element_far, f.plate_grading});
+  est.bars = 2 * kPerArea * w * f.bar_height / (f.bar_element * f.bar_element);
+  // The foam blocks: at most the gouge ends' width and the space between the plates.
+  const double foam_w = std::max(gx0, 0.0), foam_h = f.gouge_height + 2 * (rt + gap);
+  const double foam_size = std::min(2 * f.plate_element_teeth, 0.2 * foam_w);
+  if (foam_size > 0) est.foam = 2 * kPerArea * foam_w * foam_h / (foam_size * foam_size);
+  const double n = static_cast<double>(f.particles);
+  const double large = std::round(n * f.large_fraction);
+  const double rs = 0.5 * f.particle_diameters[0], rl = 0.5 * f.particle_diameters[1];
+  // Small disks have relatively many boundary triangles: 2 perimeter / s more (the paper's
+  // 2,817 disks: estimate 196,000, Gmsh 211,286).
+  const double pe = f.particle_element;
+  est.particles = kPerArea * std::numbers::pi * ((n - large) * rs * rs + large * rl * rl) / (pe * pe) +
+                  4 * std::numbers::pi * ((n - large) * rs + large * rl) / pe;
+  return est;
+}
+
 FaultSummary expand_fault(SceneSpec& spec) {
   FaultSummary sum;
   const FaultSpec& f = spec.fault;

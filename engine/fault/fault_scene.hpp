@@ -25,4 +25,13 @@ struct FaultSummary {
 // wider than the plate, or a sensor margin that leaves no sensor.
 FaultSummary expand_fault(SceneSpec& spec);
 
+// About how many triangles the [fault] generator makes, by part, from areas and element sizes
+// (2.31 A / s^2, the area of an equilateral triangle of side s being s^2 / 2.31), before
+// anything is meshed or packed: the scene builder refuses a scene above run.max_elements.
+struct FaultEstimate {
+  double plates = 0, bars = 0, foam = 0, particles = 0;
+  double total() const { return plates + bars + foam + particles; }
+};
+FaultEstimate estimate_fault_elements(const FaultSpec& fault);
+
 }  // namespace gouge

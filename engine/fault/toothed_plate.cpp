@@ -88,7 +88,25 @@ void require_non_negative(const std::string& origin, const char* name, double v)
 // A plate with more teeth than this is refused (the paper's plate has 237).
 constexpr double kMaxTeeth = 1e6;
 
+// Rough triangle count, as an area meshed at size_teeth: the fine band and the teeth, the
+// graded band (integral of 1/size^2 across it) and the rest at size_far; n teeth.
+double toothed_plate_equivalent_area(const ToothedPlateSpec& p, double n) {
+  const double d = p.tooth_diameter, r = 0.5 * d;
+  const double st = p.size_teeth, sf = p.size_far;
+  const double fine = std::min(r, p.height);
+  const double graded = std::min(p.grading, p.height - fine);
+  return p.width * fine + n * std::numbers::pi * d * d / 8 + p.width * graded * st / sf +
+         p.width * p.height * (st / sf) * (st / sf) + 4.0 * n * st * st;
+}
+
 }  // namespace
+
+double estimate_toothed_plate_triangles(const ToothedPlateSpec& p) {
+  const double pitch = p.tooth_diameter + p.tooth_gap;
+  const double n = std::max(
+      0.0, std::floor((p.width - 2 * p.tooth_margin + p.tooth_gap) / pitch + 1e-9));
+  return 2.31 * toothed_plate_equivalent_area(p, n) / (p.size_teeth * p.size_teeth);
+}
 
 MeshData mesh_toothed_plate(const ToothedPlateSpec& p) {
   const std::string origin = shape_origin(
@@ -123,16 +141,8 @@ MeshData mesh_toothed_plate(const ToothedPlateSpec& p) {
                      number_text(kMaxTeeth) +
                      "): tooth_diameter + tooth_gap is too small for the width");
   const int n = static_cast<int>(fit);
-
-  // Rough triangle count, as an area meshed at size_teeth: the fine band and the teeth, the
-  // graded band (integral of 1/size^2 across it) and the rest at size_far.
   const double st = p.size_teeth, sf = p.size_far;
-  const double fine = std::min(r, p.height);
-  const double graded = std::min(p.grading, p.height - fine);
-  const double equivalent_area = p.width * fine + n * std::numbers::pi * d * d / 8 +
-                                 p.width * graded * st / sf +
-                                 p.width * p.height * (st / sf) * (st / sf) + 4.0 * n * st * st;
-  check_shape_size(origin, equivalent_area, st);
+  check_shape_size(origin, toothed_plate_equivalent_area(p, n), st);
 
   ensure_gmsh();
   const NumericLocaleC locale;

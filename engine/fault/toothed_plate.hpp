@@ -36,4 +36,8 @@ struct ToothedPlateSpec {
 // plate too narrow for one tooth. Same arguments, identical arrays.
 MeshData mesh_toothed_plate(const ToothedPlateSpec& spec);
 
+// About how many triangles mesh_toothed_plate makes of `spec` (the estimate it checks against
+// its own cap), without meshing; for valid (positive, finite) lengths.
+double estimate_toothed_plate_triangles(const ToothedPlateSpec& spec);
+
 }  // namespace gouge

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Readers of [[body]] and what refers to bodies: constraint, traction, probe, interface, sensors.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "engine/errors.hpp"
 #include "engine/scene/section_readers.hpp"
 #include "engine/scene/units.hpp"
+#include "engine/scene/value_ranges.hpp"
 
 namespace gouge {
 namespace {
@@ -66,21 +68,40 @@ BodySpec read_body(Entry& e, const Context& ctx, const std::vector<MaterialSpec>
   if (shape == "rectangle") {
     b.shape = ShapeKind::Rectangle;
     b.origin = e.pair(k["origin"]).value_or(b.origin);
+    ranges::check_point(e, k["origin"], b.origin);
     b.size = e.required_pair(k["size"]);
     e.check(b.size[0] > 0 && b.size[1] > 0, k["size"], "width and height must be > 0");
+    ranges::check_length(e, k["size"], std::min(b.size[0], b.size[1]));
+    const std::array<double, 2> far{b.origin[0] + b.size[0], b.origin[1] + b.size[1]};
+    e.check(std::abs(far[0]) <= ranges::kMaxCoordinate && std::abs(far[1]) <= ranges::kMaxCoordinate,
+            k["size"],
+            "the far corner origin + size = (" + format_number(far[0]) + ", " +
+                format_number(far[1]) + ") m must lie within |x| <= " +
+                format_number(ranges::kMaxCoordinate) + " m");
     b.element_size = e.required_quantity(k["element_size"]);
     const double side = std::min(b.size[0], b.size[1]);
     e.check(b.element_size > 0 && b.element_size < side, k["element_size"],
             "must satisfy 0 < element_size < " + format_number(side) +
                 " m (the smaller side of the rectangle)");
+    ranges::check_element_size(e, k["element_size"], b.element_size,
+                               std::max({std::abs(b.origin[0]), std::abs(b.origin[1]),
+                                         std::abs(far[0]), std::abs(far[1])}));
   } else if (shape == "disk") {
     b.shape = ShapeKind::Disk;
     b.center = e.pair(k["center"]).value_or(b.center);
+    ranges::check_point(e, k["center"], b.center);
     b.radius = e.required_quantity(k["radius"]);
     e.check(b.radius > 0, k["radius"], "must be > 0");
+    ranges::check_length(e, k["radius"], b.radius);
+    const double reach = std::max(std::abs(b.center[0]), std::abs(b.center[1])) + b.radius;
+    e.check(reach <= ranges::kMaxCoordinate, k["radius"],
+            "the disk must lie within |x| <= " + format_number(ranges::kMaxCoordinate) +
+                " m (its centre's larger coordinate plus the radius is " + format_number(reach) +
+                " m)");
     b.element_size = e.required_quantity(k["element_size"]);
     e.check(b.element_size > 0 && b.element_size < b.radius, k["element_size"],
             "must satisfy 0 < element_size < " + format_number(b.radius) + " m (the disk radius)");
+    ranges::check_element_size(e, k["element_size"], b.element_size, reach);
   } else {
     b.shape = ShapeKind::MeshFile;
     const std::string file = e.required_string(k["file"]);
@@ -100,6 +121,8 @@ BodySpec read_body(Entry& e, const Context& ctx, const std::vector<MaterialSpec>
       b.scale =
           q && q->dim == kLength ? q->value : value_as(*n, kDimensionless, e.where(k["scale"]));
       e.check(b.scale > 0, k["scale"], "must be > 0");
+      e.check(std::isnormal(b.scale) && b.scale >= 1e-12 && b.scale <= 1e12, k["scale"],
+              "must satisfy 1e-12 <= scale <= 1e12");
     }
   }
   b.symmetric = e.boolean(k["symmetric"]).value_or(false);
@@ -155,6 +178,7 @@ ProbeSpec read_probe(Entry& e, const std::vector<BodySpec>& bodies,
   p.name = entry_name(e, k["name"], seen);
   p.body = body_ref(e, k["body"], bodies);
   p.point = e.required_pair(k["point"]);
+  ranges::check_point(e, k["point"], p.point);
   return p;
 }
 
@@ -193,6 +217,9 @@ SensorSpec read_sensors(Entry& e, const std::vector<BodySpec>& bodies,
   const auto* arr = e.required(points).as_array();
   if (!arr || arr->empty())
     throw InputError(e.where(points) + ": must be a non-empty array of [x, y] points");
+  e.check(arr->size() <= ranges::kMaxSensorPoints, points,
+          "a row may have at most " + std::to_string(ranges::kMaxSensorPoints) + " points, not " +
+              std::to_string(arr->size()));
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const auto* pt = arr->get(i)->as_array();
     if (!pt || pt->size() != 2)
@@ -200,6 +227,12 @@ SensorSpec read_sensors(Entry& e, const std::vector<BodySpec>& bodies,
     const std::string where = e.where(points) + " point " + std::to_string(i);
     s.points.push_back({value_as(*pt->get(0), points.type.dim, where),
                         value_as(*pt->get(1), points.type.dim, where)});
+    if (std::abs(s.points.back()[0]) > ranges::kMaxCoordinate ||
+        std::abs(s.points.back()[1]) > ranges::kMaxCoordinate)
+      throw InputError(where + ": (" + format_number(s.points.back()[0]) + ", " +
+                       format_number(s.points.back()[1]) +
+                       ") m is out of range: each coordinate must satisfy |x| <= " +
+                       format_number(ranges::kMaxCoordinate) + " m");
   }
   return s;
 }

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The scene's [fault] generator keys and the [[stage]]s of a run.
+#include <algorithm>
+
 #include "engine/errors.hpp"
 #include "engine/scene/section_readers.hpp"
+#include "engine/scene/value_ranges.hpp"
 
 namespace gouge {
 
@@ -17,20 +20,31 @@ void read_fault(const Entry& e, FaultSpec& f) {
     v = e.quantity(key, v);
     e.check(v >= 0, key, requirement);
   };
+  // Lengths: > 0, then within [kMinLength, kMaxCoordinate]; a gap may also be 0.
+  auto length = [&](const Key& key, double& v) {
+    positive(key, v);
+    ranges::check_length(e, key, v);
+  };
+  auto gap_length = [&](const Key& key, double& v) {
+    non_negative(key, v);
+    if (v != 0) ranges::check_length(e, key, v);
+  };
   f.plate_size = e.pair(k["plate_size"]).value_or(f.plate_size);
   e.check(f.plate_size[0] > 0 && f.plate_size[1] > 0, k["plate_size"],
           "width and height must be > 0");
-  positive(k["tooth_diameter"], f.tooth_diameter);
-  non_negative(k["tooth_gap"], f.tooth_gap);
-  positive(k["plate_element_teeth"], f.plate_element_teeth);
-  positive(k["plate_element_far"], f.plate_element_far);
-  positive(k["plate_grading"], f.plate_grading);
-  positive(k["bar_height"], f.bar_height);
-  positive(k["bar_element"], f.bar_element);
-  positive(k["gouge_length"], f.gouge_length);
+  ranges::check_length(e, k["plate_size"], std::min(f.plate_size[0], f.plate_size[1]));
+  ranges::check_length(e, k["plate_size"], std::max(f.plate_size[0], f.plate_size[1]));
+  length(k["tooth_diameter"], f.tooth_diameter);
+  gap_length(k["tooth_gap"], f.tooth_gap);
+  length(k["plate_element_teeth"], f.plate_element_teeth);
+  length(k["plate_element_far"], f.plate_element_far);
+  length(k["plate_grading"], f.plate_grading);
+  length(k["bar_height"], f.bar_height);
+  length(k["bar_element"], f.bar_element);
+  length(k["gouge_length"], f.gouge_length);
   e.check(f.gouge_length < f.plate_size[0], k["gouge_length"],
           "must be shorter than the plate width (the foam blocks fill the rest)");
-  positive(k["gouge_height"], f.gouge_height);
+  length(k["gouge_height"], f.gouge_height);
   if (const auto n = e.integer(k["particles"])) {
     e.check(*n > 0, k["particles"], "must be > 0");
     f.particles = static_cast<std::size_t>(*n);
@@ -38,12 +52,14 @@ void read_fault(const Entry& e, FaultSpec& f) {
   f.particle_diameters = e.pair(k["particle_diameters"]).value_or(f.particle_diameters);
   e.check(f.particle_diameters[0] > 0 && f.particle_diameters[1] >= f.particle_diameters[0],
           k["particle_diameters"], "must be [small, large] with 0 < small <= large");
+  ranges::check_length(e, k["particle_diameters"], f.particle_diameters[0]);
+  ranges::check_length(e, k["particle_diameters"], f.particle_diameters[1]);
   f.large_fraction = e.quantity(k["large_fraction"], f.large_fraction);
   e.check(f.large_fraction >= 0 && f.large_fraction <= 1, k["large_fraction"], "must be in [0, 1]");
-  positive(k["particle_element"], f.particle_element);
+  length(k["particle_element"], f.particle_element);
   e.check(f.particle_element < 0.5 * f.particle_diameters[0], k["particle_element"],
           "must be below the small particle radius");
-  non_negative(k["min_gap"], f.min_gap);
+  gap_length(k["min_gap"], f.min_gap);
   if (const auto n = e.integer(k["seed"])) {
     e.check(*n >= 0, k["seed"], "must be >= 0");
     f.seed = static_cast<std::uint64_t>(*n);
@@ -51,6 +67,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
   f.sensor_margin = e.quantity(k["sensor_margin"], f.sensor_margin);
   e.check(f.sensor_margin >= 0 && 2 * f.sensor_margin < f.gouge_length, k["sensor_margin"],
           "must be >= 0 and leave sensors: 2 x sensor_margin < gouge_length");
+  if (f.sensor_margin != 0) ranges::check_length(e, k["sensor_margin"], f.sensor_margin);
   f.normal_load = e.quantity(k["normal_load"], f.normal_load);
   e.check(f.normal_load > 0, k["normal_load"], "must be > 0 (a compressive normal load P)");
   non_negative(k["shear_velocity"], f.shear_velocity);
@@ -66,6 +83,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
   if (e.has(k["foam_height"])) {
     f.foam_height = e.quantity(k["foam_height"], 0.0);
     e.check(*f.foam_height > 0, k["foam_height"], "must be > 0");
+    ranges::check_length(e, k["foam_height"], *f.foam_height);
   }
   f.particle_material = e.string(k["particle_material"]).value_or(f.particle_material);
   f.plate_material = e.string(k["plate_material"]).value_or(f.plate_material);

@@ -4,6 +4,8 @@
 
 #include "engine/errors.hpp"
 #include "engine/scene/section_readers.hpp"
+#include "engine/scene/units.hpp"
+#include "engine/scene/value_ranges.hpp"
 
 namespace gouge {
 
@@ -12,13 +14,22 @@ void read_run(const Entry& e, RunSpec& run) {
   e.check_keys();
   run.dt = e.quantity(k["dt"]);
   if (run.dt) e.check(*run.dt > 0, k["dt"], "must be > 0");
+  if (run.dt)
+    e.check(*run.dt >= ranges::kMinDt && *run.dt <= ranges::kMaxDt, k["dt"],
+            "must satisfy " + format_number(ranges::kMinDt) + " s <= dt <= " +
+                format_number(ranges::kMaxDt) + " s");
   run.dt_safety = e.quantity(k["dt_safety"], run.dt_safety);
   e.check(run.dt_safety > 0 && run.dt_safety <= 1, k["dt_safety"],
           "must satisfy 0 < dt_safety <= 1");
+  e.check(run.dt_safety >= ranges::kMinDtSafety, k["dt_safety"],
+          "must satisfy " + format_number(ranges::kMinDtSafety) + " <= dt_safety <= 1");
   run.end_time = e.quantity(k["end_time"]);
   if (run.end_time) e.check(*run.end_time > 0, k["end_time"], "must be > 0");
   run.steps = e.integer(k["steps"]);
   if (run.steps) e.check(*run.steps > 0, k["steps"], "must be > 0");
+  if (run.steps)
+    e.check(static_cast<double>(*run.steps) <= ranges::kMaxSteps, k["steps"],
+            "must satisfy 1 <= steps <= " + format_number(ranges::kMaxSteps));
   if (run.end_time && run.steps)
     throw InputError(e.where(k["steps"]) +
                      ": [run] has both 'end_time' and 'steps'; give exactly one");
@@ -39,6 +50,10 @@ void read_run(const Entry& e, RunSpec& run) {
             "must be > 0 (a fraction of the largest energy term, e.g. 0.01)");
   run.max_speed = e.quantity(k["max_speed"]);
   if (run.max_speed) e.check(*run.max_speed > 0, k["max_speed"], "must be > 0");
+  run.max_elements = e.integer(k["max_elements"]).value_or(run.max_elements);
+  e.check(run.max_elements >= 1 && run.max_elements <= ranges::kMaxMaxElements, k["max_elements"],
+          "must satisfy 1 <= max_elements <= " + std::to_string(ranges::kMaxMaxElements) +
+              " (the indices are 32-bit)");
   run.guard_every = e.integer(k["guard_every"]).value_or(run.guard_every);
   e.check(run.guard_every >= 1, k["guard_every"], "must be >= 1 (steps between guard checks)");
 }

@@ -4,16 +4,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <numbers>
 #include <string_view>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "engine/errors.hpp"
 #include "engine/mesh/mesh.hpp"
 #include "engine/mesh/mesh_mirror.hpp"
 #include "engine/mesh/mesh_order.hpp"
+#include "engine/scene/value_ranges.hpp"
 #include "physics/rigid_state.hpp"
 #include "physics/sensor_location.hpp"
 #include "physics/stable_step.hpp"
@@ -23,6 +27,13 @@ namespace gouge {
 
 namespace {
 
+// A derived number for a message, to 4 significant digits.
+std::string num4(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
 std::string where(const SceneSpec& spec, int line) {
   return line > 0 ? spec.path + ":" + std::to_string(line) : spec.path;
 }
@@ -31,6 +42,32 @@ std::string set_names(const MeshData& m) {
   std::string s;
   for (const auto& [name, nodes] : m.node_sets) s += (s.empty() ? "" : ", ") + name;
   return s.empty() ? "(none)" : s;
+}
+
+// A mesh file's coordinates times its scale: within ranges::kMaxCoordinate, and a body of at
+// least ranges::kMinLength across (the file's own check keeps its triangles non-degenerate
+// relative to its size).
+void check_mesh_file_extent(const SceneSpec& spec, const BodySpec& b, const MeshData& m) {
+  double reach = 0, x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  for (std::size_t i = 0; i < m.x.size(); ++i) {
+    reach = std::max({reach, std::abs(m.x[i]), std::abs(m.y[i])});
+    x0 = i ? std::min(x0, m.x[i]) : m.x[i], x1 = i ? std::max(x1, m.x[i]) : m.x[i];
+    y0 = i ? std::min(y0, m.y[i]) : m.y[i], y1 = i ? std::max(y1, m.y[i]) : m.y[i];
+  }
+  const double extent = std::max(x1 - x0, y1 - y0);
+  const std::string at = where(spec, b.line) + ": key 'body." + b.name + ".scale'";
+  if (!(reach <= ranges::kMaxCoordinate))
+    throw InputError(at + ": the mesh file's coordinates times scale = " + num4(b.scale) +
+                     " reach " + num4(reach) + " m, out of range: |x| <= " +
+                     num4(ranges::kMaxCoordinate) + " m");
+  if (!(extent >= ranges::kMinLength && extent >= ranges::kMinElementPerCoordinate * reach))
+    throw InputError(at + ": the mesh file's coordinates times scale = " + num4(b.scale) +
+                     " span " + num4(extent) + " m, out of range: at least " +
+                     num4(std::max(ranges::kMinLength,
+                                            ranges::kMinElementPerCoordinate * reach)) +
+                     " m (" + num4(ranges::kMinLength) + " m, and " +
+                     num4(ranges::kMinElementPerCoordinate) +
+                     " x the largest coordinate)");
 }
 
 MeshData mesh_shape(const SceneSpec& spec, const BodySpec& b) {
@@ -52,6 +89,7 @@ MeshData mesh_shape(const SceneSpec& spec, const BodySpec& b) {
       MeshData m = read_msh(b.file);
       for (auto& x : m.x) x *= b.scale;
       for (auto& y : m.y) y *= b.scale;
+      check_mesh_file_extent(spec, b, m);
       return m;
     }
   }
@@ -93,6 +131,57 @@ void fill_element(World& w, std::size_t e, std::size_t body_node0, const std::ar
   for (int k = 0; k < 3; ++k) w.nodes.mass[el.node[k][e]] += mat.density * area / 3.0;
 }
 
+// The triangles the scene will have, estimated from areas and element sizes before anything is
+// meshed (2.31 A / s^2 for a shape of area A at size s, plus a boundary term; the fault's parts
+// likewise, engine/fault/fault_scene.hpp); mesh files
+// are counted when read. Refuses a scene above run.max_elements, naming the largest part's key.
+void check_element_estimate(const SceneSpec& spec) {
+  struct Part {
+    std::string what, key;
+    double triangles;
+  };
+  constexpr double kPerArea = 2.31;
+  std::vector<Part> parts;
+  for (const BodySpec& b : spec.bodies) {
+    const double s2 = b.element_size * b.element_size;
+    const std::string key = "body." + b.name + ".element_size";
+    // Area term plus a boundary term (perimeter / s for a rectangle, 2 perimeter / s for a
+    // disk): within 15 % of Gmsh's counts from 50 to 70,000 triangles.
+    if (b.shape == ShapeKind::Rectangle)
+      parts.push_back({"body '" + b.name + "'", key,
+                       kPerArea * b.size[0] * b.size[1] / s2 +
+                           2 * (b.size[0] + b.size[1]) / b.element_size});
+    else if (b.shape == ShapeKind::Disk)
+      parts.push_back({"body '" + b.name + "'", key,
+                       kPerArea * std::numbers::pi * b.radius * b.radius / s2 +
+                           4 * std::numbers::pi * b.radius / b.element_size});
+  }
+  if (spec.fault.present) {
+    const FaultEstimate f = estimate_fault_elements(spec.fault);
+    parts.push_back({"the fault's particles", "fault.particles and fault.particle_element",
+                     f.particles});
+    parts.push_back({"the fault's plates", "fault.plate_element_teeth", f.plates});
+    parts.push_back({"the fault's bars", "fault.bar_element", f.bars});
+    parts.push_back({"the fault's foam blocks", "fault.plate_element_teeth", f.foam});
+  }
+  double total = 0;
+  const Part* largest = nullptr;
+  for (const Part& p : parts) {
+    total += p.triangles;
+    if (!largest || p.triangles > largest->triangles) largest = &p;
+  }
+  const auto limit = static_cast<double>(spec.run.max_elements);
+  if (!(total > limit)) return;  // (NaN cannot arise: the readers keep sizes positive)
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << spec.path << ": element size too small for run.max_elements = " << spec.run.max_elements
+      << ": the scene would have about " << total << " triangles (about "
+      << total * ranges::kBytesPerElement / 1e9 << " GB of memory); the most in "
+      << largest->what << " (about " << largest->triangles << ", key '" << largest->key
+      << "'); coarsen it, or raise the limit with --set run.max_elements=N";
+  throw InputError(msg.str());
+}
+
 // Contact laws per material pair, interfaces, the detection buffer. Contact is on when the
 // scene has two or more bodies.
 void build_contact(const SceneSpec& spec, World& w) {
@@ -116,8 +205,21 @@ void build_contact(const SceneSpec& spec, World& w) {
     }
   }
   // Every pair of materials of two different bodies can touch (unless both are fixed): each
-  // needs a law.
-  for (std::size_t i = 0; i < w.bodies.size(); ++i)
+  // needs a law. The bodies fall into classes (material, fixed or not); a pair of classes
+  // without a law is looked for first, in O(bodies + classes^2), and only then the first pair
+  // of bodies that shows it, so that a scene of many bodies is not O(bodies^2).
+  auto class_of = [&](std::size_t i) {
+    return 2 * w.bodies.material[i].index() + (w.bodies.kind[i] == BodyKind::Fixed ? 1 : 0);
+  };
+  std::vector<std::size_t> members(2 * nm, 0);
+  for (std::size_t i = 0; i < w.bodies.size(); ++i) ++members[class_of(i)];
+  bool lawless = false;
+  for (std::size_t p = 0; p < 2 * nm && !lawless; ++p)
+    for (std::size_t q = p; q < 2 * nm && !lawless; ++q) {
+      if (!members[p] || !members[q] || (p == q && members[p] < 2) || (p % 2 && q % 2)) continue;
+      lawless = std::isnan(laws.penalty[laws.index(MaterialId(p / 2), MaterialId(q / 2))]);
+    }
+  for (std::size_t i = 0; i < w.bodies.size() && lawless; ++i)
     for (std::size_t j = i + 1; j < w.bodies.size(); ++j) {
       if (w.bodies.kind[i] == BodyKind::Fixed && w.bodies.kind[j] == BodyKind::Fixed) continue;
       const MaterialId a = w.bodies.material[i], b = w.bodies.material[j];
@@ -223,6 +325,7 @@ DtBudget compute_dt_budget(const World& w, bool contact) {
 BuiltScene build_scene(const SceneSpec& scene) {
   BuiltScene out;
   SceneSpec expanded = scene;
+  check_element_estimate(scene);  // before the fault is packed or anything meshed
   out.fault = expand_fault(expanded);
   const SceneSpec& spec = expanded;
   out.stages = spec.stages;
@@ -240,6 +343,13 @@ BuiltScene build_scene(const SceneSpec& scene) {
     reorder_for_locality(meshes.back());
     nn += meshes.back().x.size();
     ne += meshes.back().tri.size();
+    // Mesh files are counted here (the estimate cannot see into them), shapes as a backstop.
+    if (ne > static_cast<std::size_t>(spec.run.max_elements))
+      throw InputError(where(spec, b.line) + ": body '" + b.name + "': the scene has " +
+                       std::to_string(ne) + " triangles with this body's " +
+                       std::to_string(meshes.back().tri.size()) + ", above run.max_elements = " +
+                       std::to_string(spec.run.max_elements) +
+                       "; coarsen the mesh, or raise the limit with --set run.max_elements=N");
   }
   w.nodes.resize(nn);
   w.elements.resize(ne);
@@ -318,9 +428,10 @@ BuiltScene build_scene(const SceneSpec& scene) {
                               ? 1.0 / w.nodes.mass[i]
                               : 0.0;
 
+  std::unordered_map<std::string, std::size_t> body_index;  // first body of each name
+  for (std::size_t i = spec.bodies.size(); i-- > 0;) body_index[spec.bodies[i].name] = i;
   auto find_body = [&](const std::string& name, int line) -> std::size_t {
-    for (std::size_t i = 0; i < spec.bodies.size(); ++i)
-      if (spec.bodies[i].name == name) return i;
+    if (const auto it = body_index.find(name); it != body_index.end()) return it->second;
     throw InputError(where(spec, line) + ": unknown body '" + name + "'");
   };
   auto missing_set = [&](std::size_t bi, const std::string& set, int line, const char* what) {
@@ -394,6 +505,25 @@ BuiltScene build_scene(const SceneSpec& scene) {
   w.gravity = {spec.model.gravity[0], spec.model.gravity[1], spec.model.gravity_ramp};
   init_rigid_bodies(w);
 
+  // Placing probes and sensors searches their body's nodes or triangles: bound the work.
+  double placing = 0;
+  for (const auto& p : spec.probes) {
+    const std::size_t bi = find_body(p.body, p.line);
+    placing += w.bodies.node_end[bi] - w.bodies.node_begin[bi];
+  }
+  for (const auto& row : spec.sensors) {
+    const std::size_t bi = find_body(row.body, row.line);
+    placing += static_cast<double>(row.points.size()) *
+               (w.bodies.element_end[bi] - w.bodies.element_begin[bi]);
+  }
+  if (placing > ranges::kMaxPlacementTests) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << spec.path << ": placing the [[probe]]s and [[sensors]] points would test " << placing
+        << " node and triangle candidates (points x their body's nodes or triangles), above "
+        << ranges::kMaxPlacementTests << ": fewer points, or on bodies with fewer triangles";
+    throw InputError(msg.str());
+  }
   for (const auto& p : spec.probes) {
     const std::size_t bi = find_body(p.body, p.line);
     std::int32_t best = -1;
@@ -427,8 +557,77 @@ BuiltScene build_scene(const SceneSpec& scene) {
   return out;
 }
 
+namespace {
+
+// The keys that set a stable-step limit, for messages.
+std::string limit_keys(const DtLimit& l) {
+  if (l.kind == "contact")
+    return "the penalty of materials '" + l.material +
+           "' (contact.penalty or a [[contact_law]] penalty) and material density";
+  if (l.kind == "damping") return "material." + l.material + ".damping";
+  return "material." + l.material + ".density and material." + l.material + ".young";
+}
+
+// The chosen dt must be a step a run can take: a normal double within [kMinDt, kMaxDt]; and
+// damping must not shrink the element limit past use.
+void check_step_range(const SceneSpec& spec, const DtBudget& bud) {
+  const DtLimit* element = nullptr;
+  const DtLimit* damping = nullptr;
+  for (const DtLimit& l : bud.limits) {
+    if (l.kind == "element" && l.element >= 0) element = &l;
+    if (l.kind == "damping" && l.element >= 0) damping = &l;
+  }
+  if (element && damping && !(damping->limit >= ranges::kMinDampedStepRatio * element->limit)) {
+    std::ostringstream msg;
+    msg << spec.path << ": key 'material." << damping->material << ".damping': the damping of "
+        << "material '" << damping->material << "' gives element " << damping->element
+        << " a highest-mode damping ratio of " << num4(damping->damping_ratio)
+        << " and lowers its stable step from " << num4(element->limit) << " s to "
+        << num4(damping->limit) << " s, below "
+        << num4(ranges::kMinDampedStepRatio)
+        << " of it: the step vanishes; lower the damping ratio";
+    throw InputError(msg.str());
+  }
+  if (spec.run.dt) return;  // checked by the reader, and against the limit above
+  if (std::isnormal(bud.dt) && bud.dt >= ranges::kMinDt && bud.dt <= ranges::kMaxDt) return;
+  const DtLimit* by = nullptr;
+  for (const DtLimit& l : bud.limits)
+    if (l.element >= 0 && (!by || l.limit < by->limit)) by = &l;
+  std::ostringstream msg;
+  msg << spec.path << ": the time step dt = run.dt_safety x the stable limit = "
+      << num4(bud.dt) << " s is out of range: " << num4(ranges::kMinDt)
+      << " s <= dt <= " << num4(ranges::kMaxDt) << " s";
+  if (by)
+    msg << "; the limit " << num4(bud.limit) << " s is the " << by->kind
+        << " limit of element " << by->element << " of body '" << by->body
+        << "' (smallest altitude " << num4(by->altitude) << " m, wave speed "
+        << num4(by->wave_speed) << " m/s), set by " << limit_keys(*by);
+  msg << "; give values that make a step in range, or run.dt";
+  throw InputError(msg.str());
+}
+
+// Every material of a deformable body has a P-wave speed sqrt(M / rho) that is a normal,
+// finite number (else its stable step is zero or infinite, and the run meaningless).
+void check_wave_speeds(const SceneSpec& spec, const World& w) {
+  for (std::size_t i = 0; i < w.bodies.size(); ++i) {
+    if (w.bodies.kind[i] != BodyKind::Deformable) continue;
+    const Material& mat = w.materials[w.bodies.material[i]];
+    const double c = mat.p_wave_speed(w.plane);
+    if (std::isnormal(c) && std::isfinite(c)) continue;
+    throw InputError(spec.path + ": keys 'material." + mat.name + ".density' and 'material." +
+                     mat.name + ".young': density " + num4(mat.density) +
+                     " kg/m^3 and Young's modulus " + num4(mat.young) +
+                     " Pa give the P-wave speed " + num4(c) +
+                     " m/s, out of range (a normal, finite number), so the time step dt "
+                     "would be zero or unbounded");
+  }
+}
+
+}  // namespace
+
 void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
   World& w = *out.world;
+  check_wave_speeds(spec, w);
   // Time step (docs/physics.md section 4).
   out.budget = compute_dt_budget(w, contact);
   DtBudget& bud = out.budget;
@@ -451,6 +650,7 @@ void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
   } else {
     bud.dt = spec.run.dt_safety * bud.limit;
   }
+  check_step_range(spec, bud);
   for (const auto& st : out.stages)
     if (st.drag * bud.dt > 1.0)  // explicit drag is stable for rate dt < 2; keep a margin
       throw InputError(spec.path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
@@ -460,7 +660,21 @@ void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
   if (spec.run.steps) {
     out.steps = *spec.run.steps;
   } else {
-    out.steps = static_cast<Step>(std::ceil(*spec.run.end_time / bud.dt - 1e-9));
+    const double steps = std::ceil(*spec.run.end_time / bud.dt - 1e-9);
+    std::ostringstream msg;
+    msg << spec.path << ": key 'run.end_time': " << num4(*spec.run.end_time) << " s is ";
+    if (!(*spec.run.end_time / bud.dt >= 1 - 1e-9)) {
+      msg << "shorter than one step (dt = " << num4(bud.dt)
+          << " s): give an end time of at least one step, or run.steps";
+      throw InputError(msg.str());
+    }
+    if (!(steps <= ranges::kMaxSteps)) {
+      msg << "about " << num4(steps) << " steps of dt = " << num4(bud.dt)
+          << " s, above the " << num4(ranges::kMaxSteps)
+          << " steps a run may plan: shorten it or coarsen what limits dt";
+      throw InputError(msg.str());
+    }
+    out.steps = static_cast<Step>(steps);
   }
 }
 

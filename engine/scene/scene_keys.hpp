@@ -105,12 +105,15 @@ inline constexpr auto kPresets = [] {
 }();
 
 inline constexpr Key kRun[] = {
-    {"dt", type::time, "> 0", "`dt_safety` × the critical step", "the time step"},
-    {"dt_safety", type::number, "0 < x ≤ 1", "0.5",
+    {"dt", type::time, "1e-15 s ≤ x ≤ 1e6 s", "`dt_safety` × the critical step",
+     "the time step; a step chosen from `dt_safety` must lie in the same range (a material so "
+     "stiff, light, soft or heavy, or a damping so large, that it does not, is refused naming "
+     "the material and the limit)"},
+    {"dt_safety", type::number, "1e-6 ≤ x ≤ 1", "0.5",
      "the fraction of the critical step taken when `dt` is absent"},
-    {"end_time", type::time, "> 0", "exactly one of `end_time` and `steps`*",
-     "the simulated time"},
-    {"steps", type::integer, "> 0", "exactly one of `end_time` and `steps`*",
+    {"end_time", type::time, "> 0, at least one step", "exactly one of `end_time` and `steps`*",
+     "the simulated time; `end_time / dt` must be at least 1 and at most 1e12 steps"},
+    {"steps", type::integer, "1 ≤ x ≤ 1e12", "exactly one of `end_time` and `steps`*",
      "the number of steps"},
     {"allow_unstable_dt", type::boolean, "", "false",
      "accept a `dt` above the critical step"},
@@ -124,6 +127,12 @@ inline constexpr Key kRun[] = {
     {"max_speed", type::velocity, "> 0", "off",
      "stop with exit 3 when a node moves faster (checked by the guards every `guard_every` "
      "steps)"},
+    {"max_elements", type::integer, "1 ≤ x ≤ 1e9", "2000000",
+     "the most triangles the scene may have: estimated before meshing from each shape's area "
+     "over its element size squared (`2.31 A / s^2`, and the same for the fault's plates, bars, "
+     "foam and particles), and counted after reading mesh files; a larger scene is refused with "
+     "the estimate and its memory (about 1 kB a triangle while meshing). Raise it with "
+     "`--set run.max_elements=N`"},
     {"guard_every", type::integer, "≥ 1", "50",
      "steps between the guards' checks of node speed, contact penetration and each triangle's "
      "stable step in its current shape (non-finite state and inverted triangles are checked "
@@ -172,19 +181,25 @@ inline constexpr Key kBody[] = {
     {"velocity", type::velocities, "", "`[0, 0]`", "initial velocity `[vx, vy]`"},
     {"angular_velocity", type::rate, "", "0",
      "initial spin about the body centroid (`\"10 rad/s\"`)"},
-    {"origin", type::lengths, "", "`[0, 0]`", "lower-left corner `[x, y]`", {}, "rectangle"},
-    {"size", type::lengths, "> 0", kRequired, "`[w, h]`", {}, "rectangle"},
-    {"center", type::lengths, "", "`[0, 0]`", "centre `[x, y]`", {}, "disk"},
-    {"radius", type::length, "> 0", kRequired, "radius", {}, "disk"},
-    {"element_size", type::length, "rectangle: 0 < e < min(w, h); disk: 0 < e < radius",
-     kRequired, "target element size", {}, "rectangle disk"},
+    {"origin", type::lengths, "|x|, |y| ≤ 1e6 m", "`[0, 0]`", "lower-left corner `[x, y]`", {},
+     "rectangle"},
+    {"size", type::lengths, "1e-9 m ≤ w, h; far corner within 1e6 m", kRequired, "`[w, h]`", {},
+     "rectangle"},
+    {"center", type::lengths, "|x|, |y| ≤ 1e6 m", "`[0, 0]`", "centre `[x, y]`", {}, "disk"},
+    {"radius", type::length, "1e-9 m ≤ r; the disk within 1e6 m", kRequired, "radius", {}, "disk"},
+    {"element_size", type::length,
+     "rectangle: 0 < e < min(w, h); disk: 0 < e < radius; e ≥ 1e-9 m and ≥ 1e-9 × the body's "
+     "largest coordinate",
+     kRequired,
+     "target element size (the scene's triangles are also bounded by `run.max_elements`)", {},
+     "rectangle disk"},
     {"symmetric", type::boolean, "", "false",
      "mesh the right half and mirror it about the vertical centre line, so a symmetric scene "
      "stays symmetric to round-off",
      {}, "rectangle disk"},
     {"file", type::string, "", kRequired,
      "a Gmsh `.msh` file, relative to the scene file's directory; it must exist", {}, "mesh"},
-    {"scale", type::scale, "> 0", "1",
+    {"scale", type::scale, "1e-12 ≤ x ≤ 1e12; coordinates within 1e6 m", "1",
      "the file's coordinates times it are metres: a number, or a length such as `\"1 mm\"` "
      "when they are in millimetres",
      {}, "mesh"},
@@ -215,7 +230,8 @@ inline constexpr Key kTraction[] = {
 inline constexpr Key kProbe[] = {
     {"name", type::string, "unique", kRequired, "the probe's name in `/probes/NAME`"},
     {"body", type::string, "", kRequired, "a `[[body]]` name"},
-    {"point", type::lengths, "", kRequired, "`[x, y]`; the nearest node of the body is taken"},
+    {"point", type::lengths, "|x|, |y| ≤ 1e6 m", kRequired,
+     "`[x, y]`; the nearest node of the body is taken (a scene has at most 1000 probes)"},
 };
 
 inline constexpr Key kContact[] = {
@@ -260,8 +276,8 @@ inline constexpr Key kSensors[] = {
     {"name", type::string, "unique", kRequired,
      "the row's name in `/sensors/NAME/{ux,uy,vx,vy}`"},
     {"body", type::string, "", kRequired, "a `[[body]]` name"},
-    {"points", type::points, "non-empty", kRequired,
-     "reference positions; each must lie inside the body"},
+    {"points", type::points, "1 to 100000 points, |x|, |y| ≤ 1e6 m", kRequired,
+     "reference positions; each must lie inside the body (a scene has at most 100 rows)"},
 };
 
 inline constexpr Key kNumerics[] = {
@@ -317,29 +333,30 @@ inline constexpr Key kStage[] = {
 };
 
 inline constexpr Key kFault[] = {
-    {"plate_size", type::lengths, "> 0", "570 x 250 mm", "plate width and height"},
-    {"tooth_diameter", type::length, "> 0", "1.6 mm", "tooth diameter"},
-    {"tooth_gap", type::length, "≥ 0", "0.8 mm", "gap between teeth"},
-    {"plate_element_teeth", type::length, "> 0", "0.4 mm", "plate element size at the teeth"},
-    {"plate_element_far", type::length, "> 0", "10 mm", "plate element size far from the teeth"},
-    {"plate_grading", type::length, "> 0", "20 mm",
+    {"plate_size", type::lengths, "1e-9 m ≤ x ≤ 1e6 m", "570 x 250 mm", "plate width and height"},
+    {"tooth_diameter", type::length, "1e-9 m ≤ x ≤ 1e6 m", "1.6 mm", "tooth diameter"},
+    {"tooth_gap", type::length, "0 or 1e-9 m ≤ x ≤ 1e6 m", "0.8 mm", "gap between teeth"},
+    {"plate_element_teeth", type::length, "1e-9 m ≤ x ≤ 1e6 m", "0.4 mm", "plate element size at the teeth"},
+    {"plate_element_far", type::length, "1e-9 m ≤ x ≤ 1e6 m", "10 mm", "plate element size far from the teeth"},
+    {"plate_grading", type::length, "1e-9 m ≤ x ≤ 1e6 m", "20 mm",
      "distance over which the plate element size grows from the teeth's to the far one"},
-    {"bar_height", type::length, "> 0", "10 mm", "height of the loading bars"},
-    {"bar_element", type::length, "> 0", "5 mm", "bar element size"},
-    {"gouge_length", type::length, "> 0, < plate width", "500 mm",
+    {"bar_height", type::length, "1e-9 m ≤ x ≤ 1e6 m", "10 mm", "height of the loading bars"},
+    {"bar_element", type::length, "1e-9 m ≤ x ≤ 1e6 m", "5 mm", "bar element size"},
+    {"gouge_length", type::length, "1e-9 m ≤ x < plate width", "500 mm",
      "gouge length (the foam blocks fill the rest)"},
-    {"gouge_height", type::length, "> 0", "25 mm",
+    {"gouge_height", type::length, "1e-9 m ≤ x ≤ 1e6 m", "25 mm",
      "the packing region, taller than the consolidated gouge"},
     {"particles", type::integer, "> 0", "2817", "number of particles"},
-    {"particle_diameters", type::lengths, "0 < small ≤ large", "`[1.2, 1.6]` mm",
+    {"particle_diameters", type::lengths, "1e-9 m ≤ small ≤ large ≤ 1e6 m", "`[1.2, 1.6]` mm",
      "`[small, large]` particle diameters"},
     {"large_fraction", type::number, "0 ≤ x ≤ 1", "0.5", "fraction of large particles"},
-    {"particle_element", type::length, "> 0, < the small particle radius", "0.3 mm",
-     "particle element size"},
-    {"min_gap", type::length, "≥ 0", "0.02 mm",
+    {"particle_element", type::length, "1e-9 m ≤ x < the small particle radius", "0.3 mm",
+     "particle element size (the particles' triangles, about `2.31 pi r^2 / x^2` each, count "
+     "towards `run.max_elements`)"},
+    {"min_gap", type::length, "0 or 1e-9 m ≤ x ≤ 1e6 m", "0.02 mm",
      "clearance between packed disks and to the packing region's edges"},
     {"seed", type::integer, "≥ 0", "1", "seed of the particle packing"},
-    {"sensor_margin", type::length, "≥ 0, 2 x margin < `gouge_length`", "80 mm",
+    {"sensor_margin", type::length, "0 or ≥ 1e-9 m, 2 x margin < `gouge_length`", "80 mm",
      "sensor-free margin at each gouge end"},
     {"normal_load", type::pressure, "> 0", "28 kPa", "P, the compressive normal load"},
     {"shear_velocity", type::velocity, "≥ 0", "5e-4 mm/ms", "V, the top bar's velocity"},
@@ -358,7 +375,7 @@ inline constexpr Key kFault[] = {
      "the `drag` of the generated shearing stage, a mass-proportional damping C = c M of the "
      "paper's Eq. 1 that calms the plates' ringing; it also resists the sheared bodies' "
      "absolute motion by c m V, so keep c m V well below mu P L"},
-    {"foam_height", type::length, "> 0", "a little under the consolidated gouge (below)",
+    {"foam_height", type::length, "1e-9 m ≤ x ≤ 1e6 m", "a little under the consolidated gouge (below)",
      "height of the foam blocks at the gouge ends"},
     {"bar_penalty", type::pressure, "> 0", "the `[contact]` penalty",
      "penalty of the contact of the bars on the plates"},

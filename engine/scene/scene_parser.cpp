@@ -14,6 +14,7 @@
 #include "engine/scene/scene_spec.hpp"
 #include "engine/scene/section_readers.hpp"
 #include "engine/scene/units.hpp"
+#include "engine/scene/value_ranges.hpp"
 
 namespace gouge {
 namespace {
@@ -62,6 +63,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   }
   for (const std::string& o : overrides) apply_override(root, o, ctx);
   check_sections(ctx, root);
+  ranges::check_entry_counts(ctx, root);  // before any per-entry work
 
   static const toml::table kEmpty;
   auto section = [&](const Section& s) {

@@ -27,6 +27,9 @@ struct RunSpec {
   std::optional<double> stop_on_balance_error;
   std::optional<double> max_speed;
   std::int64_t guard_every = 50;
+  // The most triangles the scene may have, estimated from areas and element sizes before
+  // meshing (engine/scene/scene_builder.cpp) and counted after.
+  std::int64_t max_elements = 2'000'000;
 };
 
 struct ModelSpec {
