@@ -15,6 +15,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -185,10 +186,13 @@ struct File {
   [[noreturn]] void bad(const std::string& what) const {
     throw InputError("checkpoint " + quote_cut(path) + ": " + what);
   }
-  Handle string_type() const {
+  // A fixed-length string type of `size` bytes. Strings are stored fixed-length (attributes)
+  // or as bytes (datasets), never variable-length: those live in HDF5's global heap, whose
+  // reader libhdf5 1.10 loops forever on in some edited files (found by fuzz_checkpoint).
+  Handle string_type(std::size_t size) const {
     Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
-    if (!t.valid() || H5Tset_size(t.get(), H5T_VARIABLE) < 0 ||
-        H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0)
+    if (!t.valid() || H5Tset_size(t.get(), std::max<std::size_t>(1, size)) < 0 ||
+        H5Tset_strpad(t.get(), H5T_STR_NULLPAD) < 0 || H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0)
       io_fail("making the string type");
     return t;
   }
@@ -229,12 +233,13 @@ struct Writer : File {
   void variable(const std::string& name, const std::vector<T>& v) { fixed(name, v); }
 
   void attribute(const char* name, const std::string& value) {
-    Handle type = string_type();
+    Handle type = string_type(value.size());
     Handle space(H5Screate(H5S_SCALAR), H5Sclose);
     Handle a(H5Acreate2(file.get(), name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
              H5Aclose);
-    const char* text = value.c_str();
-    if (!a.valid() || H5Awrite(a.get(), type.get(), &text) < 0)
+    std::string text = value;
+    text.resize(std::max<std::size_t>(1, value.size()), '\0');
+    if (!a.valid() || H5Awrite(a.get(), type.get(), text.data()) < 0)
       io_fail(std::string("writing attribute ") + name);
   }
   template <class T>
@@ -245,18 +250,11 @@ struct Writer : File {
     if (!a.valid() || H5Awrite(a.get(), H5Of<T>::memory(), &value) < 0)
       io_fail(std::string("writing attribute ") + name);
   }
+  // A list of strings as one byte dataset, each string followed by a NUL.
   void strings(const char* name, const std::vector<std::string>& values) {
-    Handle type = string_type();
-    const hsize_t dims = values.size();
-    Handle space(H5Screate_simple(1, &dims, nullptr), H5Sclose);
-    Handle ds(H5Dcreate2(group, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                         H5P_DEFAULT),
-              H5Dclose);
-    std::vector<const char*> p;
-    for (const auto& s : values) p.push_back(s.c_str());
-    if (!ds.valid() ||
-        (!p.empty() && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0))
-      io_fail(std::string("writing dataset ") + name);
+    std::string joined;
+    for (const auto& v : values) joined += v + '\0';
+    write(name, reinterpret_cast<const std::uint8_t*>(joined.data()), joined.size());
   }
 };
 
@@ -346,48 +344,53 @@ struct Reader : File {
     read_into(ds, name, reinterpret_cast<S*>(v.data()), n);
   }
 
-  std::string attribute(const char* name) const {
+  // A scalar attribute of the class and size of `want` (checked before HDF5 converts it).
+  Handle open_attribute(const char* name, H5T_class_t cls, std::size_t size, bool exact) const {
     if (H5Aexists(file.get(), name) <= 0) bad(std::string("has no attribute ") + name);
     Handle a(H5Aopen(file.get(), name, H5P_DEFAULT), H5Aclose);
+    if (!a.valid()) bad(std::string("cannot open attribute ") + name);
     Handle ftype(H5Aget_type(a.get()), H5Tclose);
-    if (!ftype.valid() || H5Tget_class(ftype.get()) != H5T_STRING ||
-        H5Tis_variable_str(ftype.get()) <= 0)
-      bad(std::string("attribute ") + name + " is not a string");
-    Handle type = string_type();
-    char* text = nullptr;
-    if (H5Aread(a.get(), type.get(), &text) < 0) bad(std::string("cannot read attribute ") + name);
-    std::string s = text ? text : "";
-    H5free_memory(text);
+    Handle space(H5Aget_space(a.get()), H5Sclose);
+    if (!ftype.valid() || !space.valid() || H5Tget_class(ftype.get()) != cls ||
+        (cls == H5T_STRING && H5Tis_variable_str(ftype.get()) != 0) ||
+        (exact ? H5Tget_size(ftype.get()) != size : H5Tget_size(ftype.get()) > size) ||
+        H5Sget_simple_extent_npoints(space.get()) != 1)
+      bad(std::string("attribute ") + name + " has the wrong type");
+    return a;
+  }
+  std::string attribute(const char* name) const {
+    Handle a = open_attribute(name, H5T_STRING, 1 << 16, false);
+    Handle ftype(H5Aget_type(a.get()), H5Tclose);
+    const std::size_t size = H5Tget_size(ftype.get());
+    Handle type = string_type(size);
+    std::string s(size, '\0');
+    if (H5Aread(a.get(), type.get(), s.data()) < 0) bad(std::string("cannot read attribute ") + name);
+    s.resize(std::strlen(s.c_str()));
     return s;
   }
   template <class T>
   T number(const char* name) const {
-    if (H5Aexists(file.get(), name) <= 0) bad(std::string("has no attribute ") + name);
-    Handle a(H5Aopen(file.get(), name, H5P_DEFAULT), H5Aclose);
-    Handle space(H5Aget_space(a.get()), H5Sclose);
+    Handle a = open_attribute(name, H5Tget_class(H5Of<T>::file()), sizeof(T), true);
     T value{};
-    if (H5Sget_simple_extent_npoints(space.get()) != 1 ||
-        H5Aread(a.get(), H5Of<T>::memory(), &value) < 0)
+    if (H5Aread(a.get(), H5Of<T>::memory(), &value) < 0)
       bad(std::string("cannot read attribute ") + name);
     return value;
   }
+  // A list of at most `max` strings stored by Writer::strings.
   std::vector<std::string> strings(const char* name, std::size_t max) const {
-    if (H5Lexists(group, name, H5P_DEFAULT) <= 0) bad(std::string("has no dataset ") + name);
-    Handle ds(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
-    Handle ftype(H5Dget_type(ds.get()), H5Tclose);
-    Handle space(H5Dget_space(ds.get()), H5Sclose);
-    const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-    if (!ftype.valid() || H5Tget_class(ftype.get()) != H5T_STRING ||
-        H5Tis_variable_str(ftype.get()) <= 0 || n < 0 || static_cast<std::size_t>(n) > max)
-      bad(std::string("dataset ") + name + " is not a list of at most " + std::to_string(max) +
-          " strings");
-    Handle type = string_type();
-    std::vector<char*> p(static_cast<std::size_t>(n), nullptr);
-    if (n > 0 && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
-      bad(std::string("cannot read dataset ") + name);
+    auto [ds, n] = open<std::uint8_t>(name);
+    std::string joined(n, '\0');
+    read_into(ds, name, reinterpret_cast<std::uint8_t*>(joined.data()), n);
+    if (!joined.empty() && joined.back() != '\0')
+      bad("dataset " + where + name + " is not a list of NUL-terminated strings");
     std::vector<std::string> out;
-    for (char* s : p) out.emplace_back(s ? s : "");
-    if (n > 0) H5Dvlen_reclaim(type.get(), space.get(), H5P_DEFAULT, p.data());
+    for (std::size_t b = 0; b < joined.size();) {
+      const std::size_t e = joined.find('\0', b);
+      out.push_back(joined.substr(b, e - b));
+      b = e + 1;
+      if (out.size() > max)
+        bad("dataset " + where + name + " holds more than " + std::to_string(max) + " strings");
+    }
     return out;
   }
 };

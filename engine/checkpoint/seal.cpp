@@ -118,24 +118,28 @@ void seal_file(const std::string& path) {
   if (!ok) throw std::runtime_error("checkpoint '" + path + "': writing its checksum failed");
 }
 
-void check_sealed(const std::string& path, const std::vector<unsigned char>& bytes) {
-  const std::size_t n = bytes.size();
+namespace {
+
+// The checks of the seal that need only the file's first bytes (`head`, up to kSealBytes of
+// them) and its size `n`; returns the checksum the seal states.
+std::uint64_t check_head(const std::string& path, const unsigned char* head, std::size_t got,
+                         std::size_t n) {
   if (n == 0) refuse(path, "is empty (0 bytes): not a gouge checkpoint");
   const std::size_t magic = std::strlen(kSealMagic);
-  if (n >= sizeof kHdf5Signature && std::memcmp(bytes.data(), kHdf5Signature, 8) == 0)
+  if (got >= sizeof kHdf5Signature && std::memcmp(head, kHdf5Signature, 8) == 0)
     refuse(path, "is an HDF5 file without the checksummed header a gouge checkpoint starts "
                  "with: a checkpoint of an older gouge (format 1; the checkpoint format changed "
                  "and this build reads only '" + std::string(kSealMagic) +
                  "'), or another HDF5 file such as a results file. Start the run again, or "
                  "resume it with the gouge that wrote the checkpoint");
   const char* prefix = "gouge checkpoint ";
-  if (n < std::strlen(prefix) || std::memcmp(bytes.data(), prefix, std::strlen(prefix)) != 0)
+  if (got < std::strlen(prefix) || std::memcmp(head, prefix, std::strlen(prefix)) != 0)
     refuse(path, "is not a gouge checkpoint (it does not start with '" + std::string(kSealMagic) +
                      "' and is not an HDF5 file)");
-  if (n < magic + 1 || std::memcmp(bytes.data(), kSealMagic, magic) != 0 || bytes[magic] != '\n') {
+  if (got < magic + 1 || std::memcmp(head, kSealMagic, magic) != 0 || head[magic] != '\n') {
     std::string line;
-    for (std::size_t i = 0; i < std::min<std::size_t>(n, 60) && bytes[i] != '\n'; ++i)
-      line += static_cast<char>(bytes[i]);
+    for (std::size_t i = 0; i < std::min<std::size_t>(got, 60) && head[i] != '\n'; ++i)
+      line += static_cast<char>(head[i]);
     refuse(path, "has the header line '" + cut(line, 60) + "', this build reads '" +
                      std::string(kSealMagic) + "': another checkpoint format, or a damaged header");
   }
@@ -145,11 +149,11 @@ void check_sealed(const std::string& path, const std::vector<unsigned char>& byt
   // The header must be exactly what the writer renders for the length and checksum it states,
   // so that a changed byte anywhere in it (its padding too) is found.
   std::uint64_t length = 0, hash = 0;
-  const std::string head(reinterpret_cast<const char*>(bytes.data()), kSealBytes);
+  const std::string text(reinterpret_cast<const char*>(head), kSealBytes);
   const std::string fmt = std::string(kSealMagic) + "\nbytes %" SCNu64 "\nxxh64 %16" SCNx64;
-  if (head.find('\0') == std::string::npos ||
-      std::sscanf(head.c_str(), fmt.c_str(), &length, &hash) != 2 ||
-      std::memcmp(seal_block(length, hash).data(), bytes.data(), kSealBytes) != 0)
+  if (text.find('\0') == std::string::npos ||
+      std::sscanf(text.c_str(), fmt.c_str(), &length, &hash) != 2 ||
+      std::memcmp(seal_block(length, hash).data(), head, kSealBytes) != 0)
     refuse(path, "has a damaged header (its first " + std::to_string(kSealBytes) +
                      " bytes, which hold its length and checksum): the file was changed or "
                      "damaged after it was written");
@@ -159,9 +163,15 @@ void check_sealed(const std::string& path, const std::vector<unsigned char>& byt
   if (n > length)
     refuse(path, "has " + std::to_string(n - length) + " bytes more than the " +
                      std::to_string(length) + " it was written with (appended to since)");
+  return hash;
+}
+
+void check_hash(const std::string& path, const std::vector<unsigned char>& bytes,
+                std::uint64_t hash) {
   char want[24], got[24];
   std::snprintf(want, sizeof want, "%016" PRIx64, hash);
-  std::snprintf(got, sizeof got, "%016" PRIx64, xxh64(bytes.data() + kSealBytes, n - kSealBytes));
+  std::snprintf(got, sizeof got, "%016" PRIx64,
+                xxh64(bytes.data() + kSealBytes, bytes.size() - kSealBytes));
   if (std::strcmp(want, got) != 0)
     refuse(path, "is corrupt: its checksum (xxh64 " + std::string(got) + ") is not the " +
                      std::string(want) + " it was written with; the file was changed or damaged "
@@ -169,27 +179,53 @@ void check_sealed(const std::string& path, const std::vector<unsigned char>& byt
                      "is one");
 }
 
+}  // namespace
+
+void check_sealed(const std::string& path, const std::vector<unsigned char>& bytes) {
+  const std::uint64_t hash =
+      check_head(path, bytes.data(), std::min(bytes.size(), kSealBytes), bytes.size());
+  check_hash(path, bytes, hash);
+}
+
 std::vector<unsigned char> read_sealed(const std::string& path) {
   if (const auto problem = regular_file_problem(path)) refuse(path, *problem);
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) refuse(path, "cannot be opened for reading");
+  // The seal first: a file that is not a checkpoint (a results file of gigabytes given by
+  // mistake) is refused from its first bytes and its size, unread.
   struct stat st {};
   std::vector<unsigned char> bytes;
   bool ok = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
-  if (ok) {
-    bytes.resize(static_cast<std::size_t>(st.st_size));
-    std::size_t got = 0;
-    while (ok && got < bytes.size()) {
-      const ssize_t r = ::read(fd, bytes.data() + got, bytes.size() - got);
+  const auto read_to = [&](std::size_t want) {
+    std::size_t got = bytes.size();
+    bytes.resize(want);
+    while (ok && got < want) {
+      const ssize_t r = ::read(fd, bytes.data() + got, want - got);
       if (r == 0) break;  // shorter than when it was looked at: the checks below say so
       ok = r > 0;
       if (ok) got += static_cast<std::size_t>(r);
     }
     bytes.resize(got);
+  };
+  std::uint64_t hash = 0;
+  if (ok) {
+    const auto size = static_cast<std::size_t>(st.st_size);
+    read_to(std::min(size, kSealBytes));
+    if (ok) {
+      try {
+        hash = check_head(path, bytes.data(), bytes.size(), size);
+      } catch (...) {
+        ::close(fd);
+        throw;
+      }
+      read_to(size);
+    }
   }
   ::close(fd);
   if (!ok) refuse(path, "cannot be read");
-  check_sealed(path, bytes);
+  // Read again as it is now (it may have changed since the size was taken).
+  check_head(path, bytes.data(), std::min(bytes.size(), kSealBytes), bytes.size());
+  check_hash(path, bytes, hash);
   return bytes;
 }
 

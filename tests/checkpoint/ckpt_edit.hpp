@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -114,13 +115,16 @@ inline void rewrite_root_string(const std::filesystem::path& file, const char* k
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   REQUIRE(f >= 0);
   REQUIRE(H5Adelete(f, key) >= 0);
+  // Fixed-length, as the writer stores them (never variable-length: see checkpoint.cpp).
   const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_size(t, std::max<std::size_t>(1, value.size()));
+  H5Tset_strpad(t, H5T_STR_NULLPAD);
   H5Tset_cset(t, H5T_CSET_UTF8);
   const hid_t s = H5Screate(H5S_SCALAR);
   const hid_t a = H5Acreate2(f, key, t, s, H5P_DEFAULT, H5P_DEFAULT);
-  const char* text = value.c_str();
-  REQUIRE(H5Awrite(a, t, &text) >= 0);
+  std::string text = value;
+  text.resize(std::max<std::size_t>(1, value.size()), '\0');
+  REQUIRE(H5Awrite(a, t, text.data()) >= 0);
   H5Aclose(a);
   H5Sclose(s);
   H5Tclose(t);
