@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Shared helpers for tests: build a simulation from scene text, find nodes, run the CLI.
 #pragma once
+#include <unistd.h>
+
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -65,12 +68,16 @@ inline double body_mean(const World& w, const std::string& body, const std::vect
   return s / m;
 }
 
-// A fresh empty directory under the system temp directory, removed by the destructor.
+// A fresh empty directory under the system temp directory, removed by the destructor. Its name
+// holds the process id and a per-process counter, so that the same test run at once from two
+// builds (or two ctest processes) never shares a directory.
 struct TempDir {
   std::filesystem::path path;
   explicit TempDir(const std::string& tag) {
+    static std::atomic<unsigned> counter{0};
     path = std::filesystem::temp_directory_path() /
-           ("gouge_test_" + tag + "_" + std::to_string(std::rand()));
+           ("gouge_test_" + tag + "_" + std::to_string(::getpid()) + "_" +
+            std::to_string(counter++));
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }
