@@ -103,8 +103,8 @@ double toothed_plate_equivalent_area(const ToothedPlateSpec& p, double n) {
 
 double estimate_toothed_plate_triangles(const ToothedPlateSpec& p) {
   const double pitch = p.tooth_diameter + p.tooth_gap;
-  const double n = std::max(
-      0.0, std::floor((p.width - 2 * p.tooth_margin + p.tooth_gap) / pitch + 1e-9));
+  const double n = std::floor((p.width - 2 * p.tooth_margin + p.tooth_gap) / pitch + 1e-9);
+  if (!(n >= 1)) return 0;  // no tooth fits: mesh_toothed_plate refuses the plate, saying so
   return 2.31 * toothed_plate_equivalent_area(p, n) / (p.size_teeth * p.size_teeth);
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Turns a validated SceneSpec into a World: meshes each body through Gmsh, fills the stores,
-// resolves node and edge sets, constraints, tractions and probes, and works out the dt budget.
+// resolves node and edge sets, constraints, tractions and probes; the dt budget and the time
+// step are in time_step.cpp.
 #pragma once
 #include <memory>
 #include <string>

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -68,6 +69,29 @@ int wait_exit(pid_t pid, double seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? -WTERMSIG(status) : -1;
+}
+
+// Whether process `pid` runs the gouge binary and catches signal `sig` (/proc/PID/status).
+bool catches(pid_t pid, int sig) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/" + std::to_string(pid) + "/exe", ec);
+  if (ec || exe.filename() != fs::path(GOUGE_BINARY).filename()) return false;
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("SigCgt:", 0) == 0)
+      return (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1u;
+  return false;
+}
+
+template <class Pred>
+bool wait_until(Pred pred, double seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!pred()) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds)
+      return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 }  // namespace
@@ -164,7 +188,10 @@ TEST_SUITE("bad_input") {
       const gouge::test::Listing before = gouge::test::listing(s.dir.path);
       const fs::path log = s.logs.path / "run.log";
       const pid_t pid = spawn("run " + s.q(p) + " -o " + s.q(s.dir.path / "big.h5"), log);
-      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+      // Once gouge (not the shell before its exec) catches the signal, it is reading or
+      // building the scene; a little later it is meshing.
+      REQUIRE(wait_until([&] { return catches(pid, sig); }, 30));
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
       const auto t0 = std::chrono::steady_clock::now();
       kill(pid, sig);
       const int rc = wait_exit(pid, 30);
