@@ -13,22 +13,23 @@
 
 namespace gouge {
 
-// Penalty (Pa), Coulomb coefficient and tangential penalty (Pa) per material pair, symmetric;
-// a NaN penalty means "no law" (the builder refuses scenes where such a pair can touch).
+// Penalty (Pa), Coulomb coefficient and tangential stiffness per unit contact length (Pa/m) per
+// material pair, symmetric; a NaN penalty means "no law" (the builder refuses scenes where such
+// a pair can touch).
 struct ContactLawTable {
   std::size_t materials = 0;
-  std::vector<double> penalty, mu, tangential_penalty;  // [a * materials + b]
+  std::vector<double> penalty, mu, tangential_stiffness;  // [a * materials + b]
   std::size_t index(MaterialId a, MaterialId b) const { return a.index() * materials + b.index(); }
   void resize(std::size_t n) {
     materials = n;
     const double none = std::numeric_limits<double>::quiet_NaN();
     penalty.assign(n * n, none);
     mu.assign(n * n, 0.0);
-    tangential_penalty.assign(n * n, none);
+    tangential_stiffness.assign(n * n, none);
   }
   bool any_friction() const {
     for (std::size_t i = 0; i < mu.size(); ++i)
-      if (mu[i] > 0 && tangential_penalty[i] > 0) return true;
+      if (mu[i] > 0 && tangential_stiffness[i] > 0) return true;
     return false;
   }
 };
@@ -39,11 +40,16 @@ struct Interface {
   std::string name, group_a, group_b;
 };
 
+using FrictionState = std::array<double, 24>;
+
 // Candidate pairs (element a < element b, different bodies), sorted by (a, b) after each
 // detection. The contact systems own all of it; slots are 6 per pair: nodes of a then of b.
 struct ContactPairs {
   std::vector<std::int32_t> a, b;
-  std::vector<std::array<double, 6>> slip;  // friction state, m (see physics/contact_potential.hpp)
+  // Friction state per pair (physics/contact_potential.hpp, PairState): [0..5] the mean slip of
+  // each contactor edge, m, [6..11] the length of its overlap at the last step, m, [12..23] the
+  // friction forces of the last step on the nodes of a then b (x, y), N/m.
+  std::vector<FrictionState> slip;
   std::vector<std::int32_t> law;            // index into ContactLawTable
   std::vector<std::int16_t> interface;      // interface index, -1 none
   std::vector<std::int8_t> b_side;          // 1: element b is in the interface's group_b

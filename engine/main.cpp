@@ -150,7 +150,8 @@ void print_check(const Simulation& sim, bool json) {
         << ", \"element\": " << l.element << ", \"body\": \"" << json_escape(l.body)
         << "\", \"material\": \"" << json_escape(l.material) << "\", \"altitude\": " << l.altitude
         << ", \"wave_speed\": " << l.wave_speed << ", \"damping_ratio\": " << l.damping_ratio
-        << ", \"penalty\": " << l.penalty << "}";
+        << ", \"penalty\": " << l.penalty << ", \"tangential_stiffness\": " << l.tangential_stiffness
+        << ", \"tangential\": " << (l.tangential ? "true" : "false") << "}";
     }
     o << "]},\n";
     if (sim.fault().present) {
@@ -204,7 +205,10 @@ void print_check(const Simulation& sim, bool json) {
   for (const DtLimit& l : b.limits) {
     std::cout << "  " << (l.kind == "element" ? "element limit " : l.kind == "damping" ? "with damping  " : "contact limit ")
               << l.limit << " s: element " << l.element << " of body '" << l.body << "' (";
-    if (l.kind == "contact")
+    if (l.kind == "contact" && l.tangential)  // the friction spring binds (docs/physics.md 4.7)
+      std::cout << "materials '" << l.material << "', tangential stiffness " << l.tangential_stiffness
+                << " Pa/m, smallest altitude " << l.altitude << " m: sqrt(rho h / (3 kt)))\n";
+    else if (l.kind == "contact")
       std::cout << "materials '" << l.material << "', penalty " << l.penalty << " Pa, smallest altitude "
                 << l.altitude << " m: h sqrt(rho / p) / 3)\n";
     else if (l.kind == "damping")

@@ -200,6 +200,8 @@ std::unique_ptr<System> make_guards(const MakeInput& m) {
   g.every = m.spec.run.guard_every;
   g.max_speed = m.spec.run.max_speed.value_or(std::numeric_limits<double>::infinity());
   g.max_penetration = m.spec.contact.max_penetration;
+  g.contact = m.facts.contact;  // no contact system, no contact check (issue 17)
+  g.friction = m.facts.friction;
   for (const DtLimit& l : m.built.budget.limits)
     if (l.kind != "contact") g.element_limit = std::min(g.element_limit, l.limit);
     else g.contact_limit = l.limit;

@@ -31,7 +31,7 @@ Simulation::Simulation(const SceneSpec& spec, const Registry& registry)
   const Plan plan = registry.plan(spec, built_);
   choices_ = plan.choices;
   if (!plan.facts.damping) std::fill(w.elements.eta.begin(), w.elements.eta.end(), 0.0);
-  choose_time_step(spec, built_, plan.facts.contact);
+  choose_time_step(spec, built_, plan.facts.contact, plan.facts.friction);
   systems_ = registry.make(plan, w, spec, built_);
   for (auto& s : systems_) {
     if (auto* p = dynamic_cast<Probes*>(s.get())) probes_ = p;

@@ -2,7 +2,7 @@
 // Pure kernels of Munjiza's distributed-potential contact between two triangles (docs/physics.md
 // section 2; Munjiza, The Combined Finite-Discrete Element Method, Wiley 2004, sec. 2.3 and 2.5):
 // triangle potential, exact integration of the potential along clipped edges, nodal distribution,
-// Coulomb friction with a tangential penalty and the exact pair energy. No stores, no threads, no
+// Coulomb friction with a tangential spring per unit contact length and the exact pair energy. No stores, no threads, no
 // allocation, no logging. Units: m, s, penalties Pa, forces per unit thickness N/m, energies J/m.
 #pragma once
 #include <algorithm>
@@ -242,29 +242,39 @@ struct PairInput {
   std::uint8_t edges_b;
   double penalty;             // normal penalty p, Pa
   double mu;                  // Coulomb friction coefficient, -
-  double tangential_penalty;  // pt, Pa: tangential force per length = pt * slip
-  double dt;                  // time step, s
+  // kt, Pa/m: tangential stiffness per unit contact length; the spring of an edge whose part
+  // inside the target has length l is kt l (N/m per m of slip).
+  double tangential_stiffness;
+  double dt;  // time step, s
 };
 
-// Friction state of the pair, m: tangential slip of [0..2] the edges of a as contactor into b,
-// [3..5] the edges of b into a, along each edge's unit tangent (node k -> (k+1)%3).
+// Friction state of the pair: slip[k], m, the mean tangential slip of contactor edge k
+// ([0..2] the edges of a in b, [3..5] those of b in a) along its unit tangent (node k ->
+// (k+1)%3); length[k], m, the length of that edge's part inside the target at the step that
+// set the slip (0: not in contact); force_a, force_b, N/m, the friction forces that step put on
+// the nodes of a and b (for the exact work over the next step). Stored as one FrictionState
+// (components/contact.hpp): slip, length, then force_a and force_b as x, y per node.
 struct PairState {
   double slip[6];
+  double length[6];
+  P2 force_a[3], force_b[3];
 };
 
-// Elastic energy of the tangential springs of a pair, J/m: pt slip^2 / 2 per edge (the
-// friction force per edge is pt slip, N/m).
-inline double tangential_energy(const double* slip, double tangential_penalty) {
-  double s2 = 0.0;
-  for (int k = 0; k < 6; ++k) s2 += slip[k] * slip[k];
-  return 0.5 * tangential_penalty * s2;
+// Elastic energy of the tangential springs of a pair, J/m: kt l slip^2 / 2 per edge (the
+// friction force of an edge is kt l slip, N/m). `state` holds the six slips then the six
+// lengths (PairState, FrictionState).
+inline double tangential_energy(const double* state, double tangential_stiffness) {
+  double e = 0.0;
+  for (int k = 0; k < 6; ++k) e += state[6 + k] * state[k] * state[k];
+  return 0.5 * tangential_stiffness * e;
 }
 
 struct PairResult {
   P2 fa[3], fb[3];      // total nodal forces on a and b, N/m (normal + friction)
   double normal_force;  // sum over contributing edges of fn = p L int phi ds, N/m (diagnostic)
-  // Frictional work dissipated this step, J/m: mu fn times the slip beyond the cap, plus the
-  // energy pt slip^2 / 2 of a tangential spring whose edge leaves the overlap (slip reset).
+  // Frictional dissipation this step, J/m: the work of the friction forces over the last step
+  // in the leapfrog (trapezoid) form, less the change of the springs' energy (docs/physics.md
+  // section 2.8), plus the energy kt l slip^2 / 2 of a spring whose edge leaves the overlap.
   double dissipation;
   bool overlap;         // some edge segment of one triangle lies inside the other
   double ia, ib;        // int_S phi_a dA, int_S phi_b dA over the overlap S, m^2 (energy
@@ -276,9 +286,45 @@ namespace detail {
 struct Friction {
   const P2* vc;  // contactor node velocities
   const P2* vt;  // target node velocities
-  double mu, pt, dt;
-  double* slip;  // three slips, one per contactor edge
+  double mu, kt, dt;
+  double* slip;    // three mean slips, one per contactor edge, m
+  double* length;  // their overlap lengths at the last step, m
+  P2* fc;          // the friction part of the forces on the contactor's nodes (accumulated)
+  P2* ft;          // and on the target's
+  double* old_work;  // accumulates f_{n-1} du over the edges (the per-edge trapezoid's half)
 };
+
+// The elastic-plastic update of one edge's tangential spring (docs/physics.md section 2.8).
+// s0, l0: the edge's slip and overlap length of the last step (its force then was -kt l0 s0);
+// l: its overlap length now; du: the relative tangential displacement over the last step at
+// the friction point, v_rel(v_{n-1/2}) dt = the displacement x_n - x_{n-1} the leapfrog kinetic
+// energy sees. Material entering the overlap (l > l0) brings no slip, so the slip integral
+// l0 s0 is kept (the mean falls to s0 l0 / l); material leaving it (l < l0) takes its share of
+// it, so the mean stays. Returns the force on the contactor (along the tangent), updates s0 to
+// the new slip and adds to `diss` the step's dissipation: the trapezoid work of the friction
+// force over the step, -(f_{n-1} + f_n) du / 2, less the change of the spring energy
+// kt l s^2 / 2, which makes the energy balance of a frictional contact as exact as leapfrog's
+// (written without cancellation where the spring sticks).
+inline double tangential_update(double kt, double cap, double l0, double l, double du,
+                                double& s, double& diss) {
+  const double s0 = s;
+  const double kept = l > l0 ? s0 * (l0 / l) : s0;  // l > 0 here, l0 >= 0
+  const double trial = kept + du;
+  const double k = kt * l;
+  double f = -k * trial;
+  if (std::fabs(f) > cap) {
+    f = std::copysign(cap, f);
+    s = -f / k;  // the slip consistent with the capped force
+    diss += 0.5 * (kt * l0 * s0 - f) * du - 0.5 * (k * s * s - kt * l0 * s0 * s0);
+  } else {
+    s = trial;
+    // Sticking: the work equals the spring's energy change except for the material that
+    // entered (l > l0: its share of the old slip, spread over it, stores less energy) or left
+    // (l < l0: its spring energy is lost).
+    diss += l > l0 ? 0.5 * kt * s0 * s0 * l0 * (1.0 - l0 / l) : 0.5 * kt * s0 * s * (l0 - l);
+  }
+  return f;
+}
 
 // One ordering: flagged edges of contactor c integrated against the potential of target t.
 // Normal force (Munjiza 2004, sec. 2.5, boundary form, on the part of the overlap boundary
@@ -310,8 +356,10 @@ inline void contactor_pass(const Tri& c, const double (*wc)[3], P2 ct, std::uint
     }
     if (!inside || !flagged) {
       if constexpr (kFriction) {  // no force on this edge: the slip resets and the energy of
-        diss += 0.5 * fr.pt * fr.slip[k] * fr.slip[k];  // its tangential spring is lost
+        // its spring is lost (the work of its last force is in the pair's correction)
+        diss += 0.5 * fr.kt * fr.length[k] * fr.slip[k] * fr.slip[k];
         fr.slip[k] = 0.0;
+        fr.length[k] = 0.0;
       }
       if (inside) {
         overlap = true;
@@ -349,24 +397,24 @@ inline void contactor_pass(const Tri& c, const double (*wc)[3], P2 ct, std::uint
       const double vcx = (1.0 - ss) * fr.vc[ka].x + ss * fr.vc[kb].x;
       const double vcy = (1.0 - ss) * fr.vc[ka].y + ss * fr.vc[kb].y;
       const double vrel = (vcx - vtx) * tx + (vcy - vty) * ty;
-      const double trial = fr.slip[k] + vrel * fr.dt;  // slip += v_rel,t dt
-      double f = -fr.pt * trial;                       // trial f_t = -pt slip on the contactor
-      const double cap = fr.mu * fn;
-      if (std::fabs(f) > cap) {
-        f = std::copysign(cap, f);
-        const double slip = -f / fr.pt;  // slip consistent with the capped force
-        diss += cap * std::fabs(trial - slip);
-        fr.slip[k] = slip;
-      } else {
-        fr.slip[k] = trial;
-      }
+      const double l = len * (e.s1 - e.s0);  // the edge's length inside the target
+      const double du = vrel * fr.dt;
+      *fr.old_work -= fr.kt * fr.length[k] * fr.slip[k] * du;  // f_{n-1} du
+      const double f = tangential_update(fr.kt, fr.mu * fn, fr.length[k], l, du, fr.slip[k], diss);
+      fr.length[k] = l;
       fc[ka].x += (1.0 - ss) * f * tx;
       fc[ka].y += (1.0 - ss) * f * ty;
       fc[kb].x += ss * f * tx;
       fc[kb].y += ss * f * ty;
+      fr.fc[ka].x += (1.0 - ss) * f * tx;
+      fr.fc[ka].y += (1.0 - ss) * f * ty;
+      fr.fc[kb].x += ss * f * tx;
+      fr.fc[kb].y += ss * f * ty;
       for (int m = 0; m < 3; ++m) {
         ft[m].x -= wt[m] * f * tx;
         ft[m].y -= wt[m] * f * ty;
+        fr.ft[m].x -= wt[m] * f * tx;
+        fr.ft[m].y -= wt[m] * f * ty;
       }
     }
   }
@@ -419,28 +467,51 @@ inline bool node_bary(const Tri& t, const Tri& c, double (*w)[3]) {
 }
 
 template <bool kFriction>
-inline PairResult pair_forces_impl(const PairInput& in, double* slip) {
+inline PairResult pair_forces_impl(const PairInput& in, PairState* state) {
   PairResult r{};
+  // The exact work of last step's friction forces over the step just made, F_{n-1} . (x_n -
+  // x_{n-1}) with x_n - x_{n-1} = v_{n-1/2} dt (the leapfrog's first half of the trapezoid; the
+  // edges' own f_{n-1} du measures it with this step's contact points and tangents, O(dt) off
+  // where the bodies turn): the dissipation is corrected by the difference below.
+  double old_exact = 0.0, old_edges = 0.0;
+  if constexpr (kFriction) {
+    for (int k = 0; k < 3; ++k)
+      old_exact += (state->force_a[k].x * in.va[k].x + state->force_a[k].y * in.va[k].y +
+                    state->force_b[k].x * in.vb[k].x + state->force_b[k].y * in.vb[k].y) *
+                   in.dt;
+    for (int k = 0; k < 3; ++k) state->force_a[k] = state->force_b[k] = P2{0.0, 0.0};
+  }
   double wab[3][3], wba[3][3];  // nodes of a in b, nodes of b in a
   // A collapsed triangle has no potential; triangles whose boxes are apart or that are
   // separated by an edge line of either do not overlap.
   if (!non_degenerate(in.a) || !non_degenerate(in.b) || !boxes_touch(in.a, in.b) ||
       !node_bary(in.b, in.a, wab) || !node_bary(in.a, in.b, wba)) {
-    if constexpr (kFriction)
+    if constexpr (kFriction) {
       for (int k = 0; k < 6; ++k) {
-        r.dissipation += 0.5 * in.tangential_penalty * slip[k] * slip[k];
-        slip[k] = 0.0;
+        r.dissipation += 0.5 * in.tangential_stiffness * state->length[k] * state->slip[k] *
+                         state->slip[k];
+        state->slip[k] = state->length[k] = 0.0;
       }
+      r.dissipation -= 0.5 * old_exact;
+    }
     return r;
   }
   const P2 ca = centroid_of(in.a), cb = centroid_of(in.b);
-  const Friction fab{in.va, in.vb, in.mu, in.tangential_penalty, in.dt, slip};
-  const Friction fba{in.vb, in.va, in.mu, in.tangential_penalty, in.dt,
-                     kFriction ? slip + 3 : nullptr};
+  double* const slip = kFriction ? state->slip : nullptr;
+  double* const length = kFriction ? state->length : nullptr;
+  P2* const ffa = kFriction ? state->force_a : nullptr;
+  P2* const ffb = kFriction ? state->force_b : nullptr;
+  const Friction fab{in.va, in.vb, in.mu, in.tangential_stiffness, in.dt, slip, length,
+                     ffa, ffb, &old_edges};
+  const Friction fba{in.vb, in.va, in.mu, in.tangential_stiffness, in.dt,
+                     kFriction ? slip + 3 : nullptr, kFriction ? length + 3 : nullptr,
+                     ffb, ffa, &old_edges};
   contactor_pass<kFriction>(in.a, wab, cb, in.edges_a, in.penalty, fab, r.fa, r.fb,
                             r.normal_force, r.dissipation, r.overlap, r.ib);
   contactor_pass<kFriction>(in.b, wba, ca, in.edges_b, in.penalty, fba, r.fb, r.fa,
                             r.normal_force, r.dissipation, r.overlap, r.ia);
+  // The edges counted -(f_{n-1} du) / 2 of the trapezoid; the exact half is -F_{n-1} . dx / 2.
+  if constexpr (kFriction) r.dissipation += 0.5 * (old_edges - old_exact);
   if (r.overlap) {
     const double third = overlap_area(in.a, in.b) / 3.0;
     r.ia = std::max(0.0, r.ia + third);  // round-off of a vanishing overlap
@@ -454,7 +525,7 @@ inline PairResult pair_forces_impl(const PairInput& in, double* slip) {
 }  // namespace detail
 
 // Normal contact forces only (no friction branch, no state): both orderings, a's flagged edges
-// into b and b's flagged edges into a. Velocities, mu, tangential_penalty and dt are ignored.
+// into b and b's flagged edges into a. Velocities, mu, tangential_stiffness and dt are ignored.
 // A degenerate (or inverted) triangle in the pair gives no force.
 // Not inlined: the frictionless system and pair_forces with mu = 0 then run the same machine
 // code, so they agree bit for bit (inlined, the compiler may fuse multiply-adds differently in
@@ -463,12 +534,13 @@ inline PairResult pair_forces_impl(const PairInput& in, double* slip) {
   return detail::pair_forces_impl<false>(in, nullptr);
 }
 
-// Normal forces plus Coulomb friction, updating the slip state. With mu <= 0 or pt <= 0 there is
-// no tangential force: the result equals pair_forces_frictionless and all slips reset to zero.
+// Normal forces plus Coulomb friction, updating the slip state. With mu <= 0 or kt <= 0 there is
+// no tangential force: the result equals pair_forces_frictionless and the state resets to zero.
 inline PairResult pair_forces(const PairInput& in, PairState& state) {
-  if (in.mu > 0.0 && in.tangential_penalty > 0.0)
-    return detail::pair_forces_impl<true>(in, state.slip);
-  for (double& s : state.slip) s = 0.0;
+  if (in.mu > 0.0 && in.tangential_stiffness > 0.0)
+    return detail::pair_forces_impl<true>(in, &state);
+  for (int k = 0; k < 6; ++k) state.slip[k] = state.length[k] = 0.0;
+  for (int k = 0; k < 3; ++k) state.force_a[k] = state.force_b[k] = P2{0.0, 0.0};
   return pair_forces_frictionless(in);
 }
 

@@ -21,7 +21,7 @@ void load_pair(const World& w, std::size_t p, contact::PairInput& in) {
   const auto law = static_cast<std::size_t>(w.pairs.law[p]);
   in.penalty = w.contact_laws.penalty[law];
   in.mu = w.contact_laws.mu[law];
-  in.tangential_penalty = w.contact_laws.tangential_penalty[law];
+  in.tangential_stiffness = w.contact_laws.tangential_stiffness[law];
 }
 
 }  // namespace gouge

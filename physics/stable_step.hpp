@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The stable-step rules of explicit central differences, each written once: the element (P-wave)
-// limit, its lowering by viscous damping, and the contact (penalty spring) limit; for the
+// limit, its lowering by viscous damping, and the contact (normal penalty and tangential
+// friction spring) limit; for the
 // undeformed mesh (the dt budget, engine/scene/scene_builder.cpp) and for a triangle in its
 // current shape (the guards). docs/physics.md section 4.
 #pragma once
 #include <cmath>
+#include <limits>
 
 #include "physics/cst.hpp"
 
@@ -30,6 +32,27 @@ inline double damped_element_step(double h, double p_wave_speed, double zeta) {
 // mass of two such bodies, omega^2 = 36 p / (rho h^2), so dt = 2 / omega.
 inline double contact_step(double h, double density, double penalty, double j = 1.0) {
   return h * std::sqrt(density / (j * penalty)) / 3.0;
+}
+
+// The tangential (friction) spring's rule: dt = sqrt(rho h / (3 kt)) for a triangle of altitude
+// h and density rho under a tangential stiffness per unit length kt (Pa/m). The spring of an
+// edge of length L is at most kt L (docs/physics.md section 2.8); on the same lumped boundary
+// mass rho L h / 6, with the reduced mass of two such bodies, omega^2 = 12 kt / (rho h), and
+// dt = 2 / omega. It binds before the normal rule when kt > 3 p / h, i.e. when the tangential
+// spring per unit length is stiffer than the normal one (3 p / h, section 2.5).
+inline double tangential_step(double h, double density, double stiffness, double j = 1.0) {
+  return std::sqrt(density * h / (3.0 * j * stiffness));
+}
+
+// The contact limit of a triangle: the normal rule, and with friction (kt > 0) the tangential
+// one, whichever is smaller. `tangential` tells which binds.
+inline double contact_step(double h, double density, double penalty, double stiffness,
+                           double j, bool& tangential) {
+  const double n = contact_step(h, density, penalty, j);
+  const double t = stiffness > 0.0 ? tangential_step(h, density, stiffness, j)
+                                   : std::numeric_limits<double>::infinity();
+  tangential = t < n;
+  return tangential ? t : n;
 }
 
 // Critical time step of one undeformed triangle r (the element rule at its smallest altitude).
@@ -63,10 +86,12 @@ inline double current_critical_step(const Tri& x, const Inv2& r, double mu, doub
 // smallest altitude and current density rho0 / J. A triangle flattened to area ratio J keeps its
 // length and loses altitude, so this falls roughly as sqrt(J). Returns 0 for an inverted
 // triangle.
-inline double current_contact_step(const Tri& x, const Inv2& r, double density, double penalty) {
+inline double current_contact_step(const Tri& x, const Inv2& r, double density, double penalty,
+                                   double stiffness = 0.0) {
   const Gradient g = deformation_gradient(x, r);
   if (!(g.j > 0.0)) return 0.0;
-  return contact_step(min_altitude(x), density, penalty, g.j);
+  bool tangential = false;
+  return contact_step(min_altitude(x), density, penalty, stiffness, g.j, tangential);
 }
 
 }  // namespace gouge::cst

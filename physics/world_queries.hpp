@@ -38,4 +38,18 @@ struct MaterialPenalty {
 };
 MaterialPenalty largest_penalty_per_material(const World& world);
 
+// The largest tangential stiffness per unit length (Pa/m) each material meets where friction
+// acts (mu > 0), counted like largest_penalty_per_material; 0: no frictional law. The dt
+// budget's contact limit and the guards take its spring into account (physics/stable_step.hpp).
+std::vector<double> largest_tangential_stiffness_per_material(const World& world);
+
+// The total length and the number of the boundary edges of each material's triangles in the
+// reference configuration (indexed by material): the default tangential stiffness of a law is
+// its penalty over the mean boundary edge of its two materials (docs/physics.md section 2.8).
+struct BoundaryEdgeSums {
+  std::vector<double> length;         // m
+  std::vector<std::size_t> count;
+};
+BoundaryEdgeSums boundary_edges_per_material(const World& world);
+
 }  // namespace gouge

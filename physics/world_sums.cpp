@@ -53,8 +53,8 @@ double total_contact_energy(const World& w) {
     for (std::size_t p = begin; p < end; ++p) {
       load_pair(w, p, in);
       sum += contact::pair_energy(in.a, in.b, in.penalty);
-      if (springs && in.mu > 0.0 && in.tangential_penalty > 0.0)
-        sum += contact::tangential_energy(w.pairs.slip[p].data(), in.tangential_penalty);
+      if (springs && in.mu > 0.0 && in.tangential_stiffness > 0.0)
+        sum += contact::tangential_energy(w.pairs.slip[p].data(), in.tangential_stiffness);
     }
     return std::array<double, 1>{sum};
   })[0];

@@ -99,7 +99,7 @@ std::string world_fingerprint(const World& w) {
   f.column(t.stage);
   f.column(w.contact_laws.penalty);
   f.column(w.contact_laws.mu);
-  f.column(w.contact_laws.tangential_penalty);
+  f.column(w.contact_laws.tangential_stiffness);
   f.value(w.contact.buffer);
   f.value(w.gravity.gx);
   f.value(w.gravity.gy);

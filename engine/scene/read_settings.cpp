@@ -84,9 +84,9 @@ void read_contact(const Entry& e, ContactSpec& c) {
   if (c.penalty) e.check(*c.penalty > 0, k["penalty"], "must be > 0");
   c.friction = e.quantity(k["friction"], 0.0);
   e.check(c.friction >= 0, k["friction"], "must be >= 0 (a Coulomb coefficient)");
-  c.tangential_penalty = e.quantity(k["tangential_penalty"]);
-  if (c.tangential_penalty)
-    e.check(*c.tangential_penalty > 0, k["tangential_penalty"], "must be > 0");
+  c.tangential_stiffness = e.quantity(k["tangential_stiffness"]);
+  if (c.tangential_stiffness)
+    e.check(*c.tangential_stiffness > 0, k["tangential_stiffness"], "must be > 0");
   c.buffer = e.quantity(k["buffer"]);
   if (c.buffer) e.check(*c.buffer > 0, k["buffer"], "must be > 0");
   c.check_every = e.integer(k["check_every"]).value_or(c.check_every);
@@ -157,9 +157,9 @@ ContactLawSpec read_contact_law(const Entry& e, const std::vector<MaterialSpec>&
   e.check(l.penalty > 0, k["penalty"], "must be > 0");
   l.friction = e.quantity(k["friction"], 0.0);
   e.check(l.friction >= 0, k["friction"], "must be >= 0 (a Coulomb coefficient)");
-  l.tangential_penalty = e.quantity(k["tangential_penalty"]);
-  if (l.tangential_penalty)
-    e.check(*l.tangential_penalty > 0, k["tangential_penalty"], "must be > 0");
+  l.tangential_stiffness = e.quantity(k["tangential_stiffness"]);
+  if (l.tangential_stiffness)
+    e.check(*l.tangential_stiffness > 0, k["tangential_stiffness"], "must be > 0");
   return l;
 }
 

@@ -105,15 +105,34 @@ void build_contact(const SceneSpec& spec, World& w) {
     for (std::size_t i = 0; i < nm * nm; ++i) {
       laws.penalty[i] = *c.penalty;
       laws.mu[i] = c.friction;
-      laws.tangential_penalty[i] = c.tangential_penalty.value_or(*c.penalty);
+      laws.tangential_stiffness[i] = c.tangential_stiffness.value_or(-1.0);  // < 0: default
     }
   for (const auto& l : spec.contact_laws) {
     const MaterialId a = w.materials.find(l.material_a), b = w.materials.find(l.material_b);
     for (const auto idx : {laws.index(a, b), laws.index(b, a)}) {
       laws.penalty[idx] = l.penalty;
       laws.mu[idx] = l.friction;
-      laws.tangential_penalty[idx] = l.tangential_penalty.value_or(l.penalty);
+      laws.tangential_stiffness[idx] = l.tangential_stiffness.value_or(-1.0);
     }
+  }
+  // The default tangential stiffness per unit length: the law's penalty over the mean length of
+  // the boundary edges of its two materials, so that a whole edge of that length carries the
+  // spring p of the per-edge rule this replaces (docs/physics.md section 2.8).
+  {
+    const BoundaryEdgeSums edges = boundary_edges_per_material(w);
+    double all_length = 0.0;
+    std::size_t all_count = 0;
+    for (std::size_t m = 0; m < nm; ++m) all_length += edges.length[m], all_count += edges.count[m];
+    for (std::size_t a = 0; a < nm; ++a)
+      for (std::size_t b = 0; b < nm; ++b) {
+        double& kt = laws.tangential_stiffness[a * nm + b];
+        if (!(kt < 0.0)) continue;
+        double len = edges.length[a] + (a != b ? edges.length[b] : 0.0);
+        std::size_t n = edges.count[a] + (a != b ? edges.count[b] : 0);
+        if (n == 0) len = all_length, n = all_count;
+        kt = n > 0 && len > 0.0 ? laws.penalty[a * nm + b] / (len / static_cast<double>(n))
+                                : laws.penalty[a * nm + b];
+      }
   }
   // Every pair of materials of two different bodies can touch (unless both are fixed): each
   // needs a law.
@@ -143,7 +162,7 @@ void build_contact(const SceneSpec& spec, World& w) {
 
 }  // namespace
 
-DtBudget compute_dt_budget(const World& w, bool contact) {
+DtBudget compute_dt_budget(const World& w, bool contact, bool friction) {
   DtBudget b;
   const double inf = std::numeric_limits<double>::infinity();
   auto limit_of = [&](const char* kind) {
@@ -186,19 +205,29 @@ DtBudget compute_dt_budget(const World& w, bool contact) {
   // largest penalty the material meets. Rigid bodies keep the limit of their boundary
   // triangles' own lumped masses: conservative, since a rigid body's effective mass at a
   // contact point is far larger.
+  // With friction, the tangential spring's rule too (cst::tangential_step: sqrt(rho h / (3 kt))),
+  // with the largest tangential stiffness the material meets where mu > 0.
   if (w.contact_laws.materials > 0 && contact) {
     const MaterialPenalty pmax = largest_penalty_per_material(w);
+    std::vector<double> kmax = largest_tangential_stiffness_per_material(w);
+    if (!friction) std::fill(kmax.begin(), kmax.end(), 0.0);
     for (const auto ei : contact_capable_elements(w)) {
       const auto e = static_cast<std::size_t>(ei);
       const Material& mat = w.materials[el.material[e]];
       const double pen = pmax.penalty[el.material[e].index()];
       if (!(pen > 0)) continue;
+      const double kt = kmax[el.material[e].index()];
       const double h = cst::min_altitude(tri(e));
       const double before = cont.limit;
-      take(cont, cst::contact_step(h, mat.density, pen), e,
+      bool tangential = false;
+      take(cont, cst::contact_step(h, mat.density, pen, kt, 1.0, tangential), e,
            mat.name + "' against '" + pmax.partner[el.material[e].index()], h,
            std::sqrt(pen / mat.density), 0.0);
-      if (cont.limit < before) cont.penalty = pen;
+      if (cont.limit < before) {
+        cont.penalty = pen;
+        cont.tangential_stiffness = kt;
+        cont.tangential = tangential;
+      }
     }
   }
   b.limits.push_back(elem);
@@ -427,10 +456,10 @@ BuiltScene build_scene(const SceneSpec& scene) {
   return out;
 }
 
-void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
+void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact, bool friction) {
   World& w = *out.world;
   // Time step (docs/physics.md section 4).
-  out.budget = compute_dt_budget(w, contact);
+  out.budget = compute_dt_budget(w, contact, friction);
   DtBudget& bud = out.budget;
   if (!std::isfinite(bud.limit) && !spec.run.dt)
     throw InputError(spec.path + ": the scene has no stable-step limit (no deformable body" +

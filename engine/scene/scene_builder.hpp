@@ -25,6 +25,8 @@ struct DtLimit {
   double wave_speed = 0;     // m/s: P-wave speed (contact: sqrt(p / rho))
   double damping_ratio = 0;  // of its highest mode
   double penalty = 0;        // Pa (contact)
+  double tangential_stiffness = 0;  // Pa/m (contact with friction: the largest kt it meets)
+  bool tangential = false;   // contact: the tangential (friction) spring's rule binds
 };
 
 // The stable step and what limits it (docs/physics.md section 4).
@@ -58,14 +60,16 @@ struct BuiltScene {
 BuiltScene build_scene(const SceneSpec& spec);
 
 // The dt budget of a world whose element columns are filled (also used by tests): the element
-// limit of the deformable triangles and, with `contact`, the contact limit.
-DtBudget compute_dt_budget(const World& world, bool contact = true);
+// limit of the deformable triangles and, with `contact`, the contact limit (with `friction`
+// including the tangential springs' rule).
+DtBudget compute_dt_budget(const World& world, bool contact = true, bool friction = true);
 
 // Sets out.budget, the world's dt and out.steps from the scene (run.dt or run.dt_safety, end
-// time or steps); `contact`: whether the contact limit counts (the contact systems are in).
+// time or steps); `contact`: whether the contact limit counts (the contact systems are in);
+// `friction`: whether the frictional variant runs, so that its tangential springs count.
 // Throws InputError for a dt above the limit (unless run.allow_unstable_dt), a stage drag
 // unstable at that dt, or a scene without any limit and no run.dt. Called once per scene, by
 // the engine, after the registry's plan.
-void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact);
+void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact, bool friction = true);
 
 }  // namespace gouge

@@ -43,6 +43,7 @@ inline constexpr Type velocity{Kind::Quantity, kVelocity};
 inline constexpr Type density{Kind::Quantity, kDensity};
 inline constexpr Type rate{Kind::Quantity, kAngularVelocity};
 inline constexpr Type force_per_length{Kind::Quantity, kForcePerLength};
+inline constexpr Type pressure_per_length{Kind::Quantity, kPressurePerLength};
 inline constexpr Type lengths{Kind::Pair, kLength};
 inline constexpr Type velocities{Kind::Pair, kVelocity};
 inline constexpr Type accelerations{Kind::Pair, kAcceleration};
@@ -223,7 +224,10 @@ inline constexpr Key kContact[] = {
      "the default normal penalty for every material pair"},
     {"friction", type::number, "≥ 0", "0",
      "Coulomb coefficient (0 everywhere selects the frictionless variant)"},
-    {"tangential_penalty", type::pressure, "> 0", "the normal penalty", "tangential penalty"},
+    {"tangential_stiffness", type::pressure_per_length, "> 0",
+     "the penalty over the mean length of the boundary edges of the pair's two materials",
+     "tangential (stick) stiffness per unit contact length: an edge whose part inside the other "
+     "body has length l carries a spring `kt l` (docs/physics.md section 2.8)"},
     {"buffer", type::length, "> 0",
      "a quarter of the smallest altitude of the boundary triangles, widened to 4 v_max dt at "
      "high speed",
@@ -246,7 +250,9 @@ inline constexpr Key kContactLaw[] = {
     {"materials", type::names, "", kRequired, "the pair's two `[[material]]` names"},
     {"penalty", type::pressure, "> 0", kRequired, "normal penalty"},
     {"friction", type::number, "≥ 0", "0", "Coulomb coefficient"},
-    {"tangential_penalty", type::pressure, "> 0", "the penalty", "tangential penalty"},
+    {"tangential_stiffness", type::pressure_per_length, "> 0",
+     "the penalty over the mean length of the boundary edges of the two materials",
+     "tangential (stick) stiffness per unit contact length"},
 };
 
 inline constexpr Key kInterface[] = {

@@ -140,7 +140,7 @@ struct ContactSpec {
   bool present = false;                         // a [contact] section was given
   std::optional<double> penalty;                // Pa, default normal penalty
   double friction = 0;                          // default Coulomb coefficient
-  std::optional<double> tangential_penalty;     // Pa, default: the normal penalty
+  std::optional<double> tangential_stiffness;   // Pa/m, default: p / mean boundary edge
   std::optional<double> buffer;                 // m, detection buffer (default: derived)
   std::int64_t check_every = 1;                 // steps between displacement checks (>= 1)
   // Guard: stop when a pair's penetration exceeds this fraction of the smaller smallest
@@ -153,7 +153,7 @@ struct ContactLawSpec {
   std::string material_a, material_b;
   double penalty = 0;                           // Pa
   double friction = 0;
-  std::optional<double> tangential_penalty;     // Pa, default: the normal penalty
+  std::optional<double> tangential_stiffness;   // Pa/m, default: p / mean boundary edge
   int line = 0;
 };
 

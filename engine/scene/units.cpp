@@ -106,6 +106,7 @@ constexpr Named kNamed[] = {
     {kDensity, "a", "density", "\"1150 kg/m^3\""},
     {kAngularVelocity, "an", "angular velocity", "\"10 rad/s\""},
     {kForcePerLength, "a", "force per length", "\"1.5e3 N/m\""},
+    {kPressurePerLength, "a", "pressure per length", "\"4 GPa/mm\""},
 };
 
 const Named* named(Dimension d) {

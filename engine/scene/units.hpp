@@ -30,6 +30,7 @@ inline constexpr Dimension kPressure{1, -1, -2};  // also stress, traction
 inline constexpr Dimension kDensity{1, -3, 0};
 inline constexpr Dimension kAngularVelocity{0, 0, -1};  // also frequency
 inline constexpr Dimension kForcePerLength{1, 0, -2};
+inline constexpr Dimension kPressurePerLength{1, -2, -2};  // also a stiffness per area
 
 // "kg m^-1 s^-2"; "1" for a dimensionless quantity.
 std::string to_string(Dimension d);

@@ -29,10 +29,25 @@ void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double* 
     load_pair(w, p, in);
     contact::PairResult r;
     if constexpr (kFriction) {
+      // FrictionState: the six slips, the six lengths, the forces on a's and b's nodes.
       contact::PairState st;
-      std::copy(pairs.slip[p].begin(), pairs.slip[p].end(), st.slip);
+      const auto& fs = pairs.slip[p];
+      std::copy(fs.begin(), fs.begin() + 6, st.slip);
+      std::copy(fs.begin() + 6, fs.begin() + 12, st.length);
+      for (int k = 0; k < 3; ++k) {
+        st.force_a[k] = {fs[12 + 2 * k], fs[13 + 2 * k]};
+        st.force_b[k] = {fs[18 + 2 * k], fs[19 + 2 * k]};
+      }
       r = contact::pair_forces(in, st);
-      std::copy(st.slip, st.slip + 6, pairs.slip[p].begin());
+      auto& out = pairs.slip[p];
+      std::copy(st.slip, st.slip + 6, out.begin());
+      std::copy(st.length, st.length + 6, out.begin() + 6);
+      for (int k = 0; k < 3; ++k) {
+        out[12 + 2 * k] = st.force_a[k].x;
+        out[13 + 2 * k] = st.force_a[k].y;
+        out[18 + 2 * k] = st.force_b[k].x;
+        out[19 + 2 * k] = st.force_b[k].y;
+      }
       sums[0] += r.dissipation;
     } else {
       r = contact::pair_forces_frictionless(in);

@@ -98,7 +98,7 @@ void ContactSearch::detect(Step step) {
     next.b[i] = b;
     while (j < old.size() && (old.a[j] < a || (old.a[j] == a && old.b[j] < b))) ++j;
     const bool kept = j < old.size() && old.a[j] == a && old.b[j] == b;
-    if (keeps_slip) next.slip[i] = kept ? old.slip[j] : std::array<double, 6>{};
+    if (keeps_slip) next.slip[i] = kept ? old.slip[j] : FrictionState{};
     if (!kept && w.contact.detections > 0) {
       // A pair that is new but already overlapping was missed by the previous detection.
       contact::PairInput pin{};

@@ -22,7 +22,7 @@ constexpr std::size_t kPairBlock = 512;
 }
 
 Guards::Guards(World& world, const GuardConfig& config)
-    : world_(world), config_(config), contact_(world.contact_laws.materials > 0) {
+    : world_(world), config_(config), contact_(config.contact && world.contact_laws.materials > 0) {
   if (config_.every < 1) config_.every = 1;
   if (world_.elements.size() == 0) config_.element_step = false;
   if (contact_ && config_.element_step) {
@@ -30,10 +30,14 @@ Guards::Guards(World& world, const GuardConfig& config)
     // bodies only: they never move, so their step is never at risk).
     const auto& w = world_;
     const std::vector<double> pmax = largest_penalty_per_material(w).penalty;
+    const std::vector<double> kmax = largest_tangential_stiffness_per_material(w);
     penalty_.assign(w.elements.size(), 0.0);
-    for (const auto e : contact_capable_elements(w))
-      penalty_[static_cast<std::size_t>(e)] =
-          pmax[w.elements.material[static_cast<std::size_t>(e)].index()];
+    stiffness_.assign(w.elements.size(), 0.0);
+    for (const auto e : contact_capable_elements(w)) {
+      const std::size_t m = w.elements.material[static_cast<std::size_t>(e)].index();
+      penalty_[static_cast<std::size_t>(e)] = pmax[m];
+      if (config_.friction) stiffness_[static_cast<std::size_t>(e)] = kmax[m];
+    }
   }
   if (contact_) {
     const auto& el = world_.elements;
@@ -90,7 +94,7 @@ void Guards::check_element_step(Step step, double dt) {
       const double s = cst::current_critical_step(t, r, el.mu[e], el.lambda[e], el.eta[e], density);
       if (s > 0.0 && s / te < best.ratio) best = {s / te, s, static_cast<std::int64_t>(e), 0};
       if (with_contact && penalty_[e] > 0.0) {
-        const double sc = cst::current_contact_step(t, r, density, penalty_[e]);
+        const double sc = cst::current_contact_step(t, r, density, penalty_[e], stiffness_[e]);
         if (sc > 0.0 && sc / tc < best.ratio) best = {sc / tc, sc, static_cast<std::int64_t>(e), 1};
       }
     }

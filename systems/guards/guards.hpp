@@ -31,6 +31,12 @@ struct GuardConfig {
   // contact step (cst::current_contact_step, with the largest penalty its material meets)
   // falls below 2/3 of min(dt, contact_limit) (that limit is conservative by 1.5 x or more).
   double contact_limit = std::numeric_limits<double>::infinity();
+  // Whether the contact systems run (PlanFacts::contact): without them nothing computes a
+  // contact force, so neither the penetration nor a contact step is checked.
+  bool contact = true;
+  // Whether the frictional variant runs (PlanFacts::friction): the contact step then includes
+  // the tangential springs' rule (cst::tangential_step).
+  bool friction = true;
 };
 
 class Guards final : public System {
@@ -51,6 +57,7 @@ class Guards final : public System {
   bool contact_;
   std::vector<double> altitude_;  // smallest reference altitude per element, m
   std::vector<double> penalty_;   // largest penalty per contact-capable element, Pa (else 0)
+  std::vector<double> stiffness_;  // largest tangential stiffness per such element, Pa/m
   struct Worst {
     double ratio = 0, depth = 0;
     std::int64_t pair = -1;

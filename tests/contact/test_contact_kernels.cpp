@@ -65,7 +65,7 @@ PairInput make_input(const Tri& a, const Tri& b) {
   in.edges_a = in.edges_b = 7;
   in.penalty = kP;
   in.mu = 0.0;
-  in.tangential_penalty = 0.0;
+  in.tangential_stiffness = 0.0;
   in.dt = 0.0;
   return in;
 }
@@ -240,7 +240,7 @@ TEST_SUITE("contact_kernels") {
     for (int n = 0; n < 1000; ++n) {
       PairInput in = random_overlapping_pair(r);
       in.mu = r.uniform(0.0, 0.6);
-      in.tangential_penalty = kP * r.uniform(0.1, 10.0);
+      in.tangential_stiffness = kP * r.uniform(0.1, 10.0);
       in.dt = 1e-4;
       for (int k = 0; k < 3; ++k) {
         in.va[k] = {r.uniform(-5, 5), r.uniform(-5, 5)};
@@ -248,6 +248,7 @@ TEST_SUITE("contact_kernels") {
       }
       PairState st{};
       for (double& s : st.slip) s = r.uniform(-1e-3, 1e-3);
+      for (double& l : st.length) l = r.uniform(0.0, 0.5);
       for (int step = 0; step < 2; ++step) {
         const PairResult res = pair_forces(in, st);
         REQUIRE(res.overlap);
@@ -393,7 +394,7 @@ TEST_SUITE("contact_kernels") {
       in.edges_a = static_cast<std::uint8_t>(1 + n % 7);
       in.edges_b = static_cast<std::uint8_t>(1 + (n / 7) % 7);
       in.mu = 0.3;
-      in.tangential_penalty = kP;
+      in.tangential_stiffness = kP;
       in.dt = 1e-4;
       for (int k = 0; k < 3; ++k) {
         in.va[k] = {r.uniform(-5, 5), r.uniform(-5, 5)};
@@ -412,6 +413,8 @@ TEST_SUITE("contact_kernels") {
       for (int k = 0; k < 3; ++k) {
         s1.slip[k] = s2.slip[k + 3] = r.uniform(-1e-3, 1e-3);
         s1.slip[k + 3] = s2.slip[k] = r.uniform(-1e-3, 1e-3);
+        s1.length[k] = s2.length[k + 3] = r.uniform(0.0, 0.5);
+        s1.length[k + 3] = s2.length[k] = r.uniform(0.0, 0.5);
       }
       const PairResult r1 = pair_forces(in, s1), r2 = pair_forces(sw, s2);
       const double tol = 1e-13 * std::fmax(max_force(r1), 1.0);
@@ -431,56 +434,79 @@ TEST_SUITE("contact_kernels") {
     }
   }
 
-  TEST_CASE("friction: linear below the cap and capped at mu fn with dissipation and reset (rel 1e-12)") {
+  TEST_CASE("friction: linear below the cap and capped at mu fn with trapezoid dissipation and reset (rel 1e-12)") {
     const double h = 0.2, c = 0.5 * (1.0 - h);
     PairInput in = hand_pair(h);
     const double fn = kP * hand_integral(h);  // 0.36 p
+    const double l = 1.0 - h;                 // the part of a's edge 0 inside b, 0.8
     in.mu = 0.3;
-    in.tangential_penalty = 1e10;
+    in.tangential_stiffness = 1e10 / l;  // per unit length: the edge's spring is k = 1e10 N/m/m
+    const double k = in.tangential_stiffness * l;
     in.dt = 1e-3;
     const double v = 1.0;  // a slides along +x (its edge tangent) over b at rest
-    for (int k = 0; k < 3; ++k) in.va[k] = {v, 0.0};
-    const double cap = in.mu * fn, slip_cap = cap / in.tangential_penalty;  // 0.0108 m
+    for (int q = 0; q < 3; ++q) in.va[q] = {v, 0.0};
+    const double cap = in.mu * fn, slip_cap = cap / k;  // 0.0108 m
     const double ss = (c + 1.0) / 3.0;  // first-moment point of the normal force on the edge
     const double wt[3] = {1.0 - h - c, c, h};  // target weights at x(s*) = (c, h)
     const PairResult r0 = pair_forces_frictionless(in);
     PairState st{};
-    double slip = 0.0;
+    double slip = 0.0, total = 0.0;
     for (int step = 1; step <= 14; ++step) {
       CAPTURE(step);
       const PairResult r = pair_forces(in, st);
-      const double trial = slip + v * in.dt;
-      const bool capped = in.tangential_penalty * trial > cap;
-      const double ft = capped ? -cap : -in.tangential_penalty * trial;
-      const double diss = capped ? cap * (trial - slip_cap) : 0.0;
-      slip = capped ? slip_cap : trial;
+      const double du = v * in.dt, trial = slip + du;
+      const bool capped = k * trial > cap;
+      const double ft = capped ? -cap : -k * trial;
+      const double next = capped ? slip_cap : trial;
+      // The trapezoid work of the force over the step, less the spring energy's change.
+      const double diss =
+          capped ? 0.5 * (k * slip - ft) * du - 0.5 * k * (next * next - slip * slip) : 0.0;
+      slip = next;
+      total += r.dissipation;
       CHECK(st.slip[0] == doctest::Approx(slip).epsilon(1e-12));
+      CHECK(st.length[0] == doctest::Approx(l).epsilon(1e-12));
       CHECK(st.slip[1] == 0.0);
       CHECK(st.slip[3] == 0.0);
-      CHECK(r.dissipation == doctest::Approx(diss).epsilon(1e-12));
+      CHECK(st.length[1] == 0.0);
+      if (capped) CHECK(r.dissipation == doctest::Approx(diss).epsilon(1e-12));
+      else CHECK(std::fabs(r.dissipation) <= 1e-12 * cap * du);
       // The friction part: the total minus the frictionless (normal and area) force.
       CHECK(std::fabs(r.fa[0].x + r.fa[1].x + r.fa[2].x - ft) < 1e-12 * fn);
       CHECK(std::fabs(r.fa[0].x - r0.fa[0].x - (1.0 - ss) * ft) < 1e-12 * fn);
       CHECK(std::fabs(r.fa[1].x - r0.fa[1].x - ss * ft) < 1e-12 * fn);
-      for (int k = 0; k < 3; ++k) {
-        CHECK(std::fabs(r.fb[k].x - r0.fb[k].x + wt[k] * ft) < 1e-12 * fn);
-        CHECK(r.fa[k].y == r0.fa[k].y);  // the normal part is exactly the frictionless force
-        CHECK(r.fb[k].y == r0.fb[k].y);
+      for (int q = 0; q < 3; ++q) {
+        CHECK(std::fabs(r.fb[q].x - r0.fb[q].x + wt[q] * ft) < 1e-12 * fn);
+        CHECK(r.fa[q].y == r0.fa[q].y);  // the normal part is exactly the frictionless force
+        CHECK(r.fb[q].y == r0.fb[q].y);
       }
       if (step <= 10) CHECK_FALSE(capped);  // 1e10 * 0.001 * 10 = 1e8 < 1.08e8
       if (step >= 11) CHECK(capped);
     }
-    // Separate: lift a above b. The edge leaves b, the slip resets, no force.
+    // The balance of the edge: the trapezoid work of its force over the 14 steps (the force
+    // of step n acts over the steps on both sides of it) equals the stored energy plus the
+    // dissipation.
+    double work = 0.0, f_prev = 0.0;
+    for (int step = 1; step <= 14; ++step) {
+      const double trial = std::min(step * v * in.dt, 1e300);
+      const double f = -std::min(k * trial, cap);
+      work += 0.5 * (f_prev + f) * v * in.dt;
+      f_prev = f;
+    }
+    CHECK(-work == doctest::Approx(total + 0.5 * k * slip * slip).epsilon(1e-12));
+    // Separate: lift a above b. The edge leaves b, the slip resets, no force; the spring's
+    // energy is dissipated, and so is the work of the last force over the step (its half of
+    // the trapezoid, -f du / 2 with f = -cap: a still moves at v).
     PairInput up = in;
     up.a = translate(in.a, 0.0, 1.0);
     const PairResult ru = pair_forces(up, st);
     CHECK_FALSE(ru.overlap);
     CHECK(st.slip[0] == 0.0);
+    CHECK(st.length[0] == 0.0);
     CHECK(max_force(ru) == 0.0);
+    CHECK(ru.dissipation == doctest::Approx(0.5 * k * slip * slip + 0.5 * cap * v * in.dt).epsilon(1e-12));
     const PairResult rb = pair_forces(in, st);  // back in contact: slip starts from zero
     CHECK(st.slip[0] == doctest::Approx(v * in.dt).epsilon(1e-12));
-    CHECK(rb.fa[0].x + rb.fa[1].x + rb.fa[2].x ==
-          doctest::Approx(-in.tangential_penalty * v * in.dt).epsilon(1e-12));
+    CHECK(rb.fa[0].x + rb.fa[1].x + rb.fa[2].x == doctest::Approx(-k * v * in.dt).epsilon(1e-12));
     // mu = 0: identical to the frictionless variant, slips reset.
     PairInput nf = in;
     nf.mu = 0.0;
@@ -497,13 +523,102 @@ TEST_SUITE("contact_kernels") {
     CHECK(rn.dissipation == 0.0);
   }
 
+  TEST_CASE("friction: material entering the overlap brings no slip and material leaving takes its spring energy (rel 1e-12)") {
+    const double h = 0.2, l = 1.0 - h;  // a's edge 0 lies in b over x in [0, 0.8]
+    PairInput in = hand_pair(h);
+    in.mu = 10.0;  // never at the cap here
+    in.tangential_stiffness = 1e10;
+    in.dt = 1e-3;  // both at rest: du = 0
+    const double kt = in.tangential_stiffness, s0 = 1e-3;
+    auto friction_x = [](const PairResult& r, const PairResult& r0) {
+      return r.fa[0].x + r.fa[1].x + r.fa[2].x - (r0.fa[0].x + r0.fa[1].x + r0.fa[2].x);
+    };
+    const PairResult r0 = pair_forces_frictionless(in);
+    {  // the overlap grew from 0.4 to 0.8: the slip integral 0.4 s0 is kept, the force too
+      PairState st{};
+      st.slip[0] = s0;
+      st.length[0] = 0.4;
+      const PairResult r = pair_forces(in, st);
+      CHECK(st.slip[0] == doctest::Approx(s0 * 0.4 / l).epsilon(1e-12));
+      CHECK(st.length[0] == doctest::Approx(l).epsilon(1e-12));
+      CHECK(friction_x(r, r0) == doctest::Approx(-kt * 0.4 * s0).epsilon(1e-12));
+      // Energy kt 0.4 s0^2 / 2 before, kt (0.4 s0)^2 / (2 l) after, the rest dissipated.
+      CHECK(r.dissipation == doctest::Approx(0.5 * kt * s0 * s0 * 0.4 * (1.0 - 0.4 / l)).epsilon(1e-12));
+    }
+    {  // the overlap shrank from 1.6 to 0.8: the mean slip stays, the force halves
+      PairState st{};
+      st.slip[0] = s0;
+      st.length[0] = 1.6;
+      const PairResult r = pair_forces(in, st);
+      CHECK(st.slip[0] == doctest::Approx(s0).epsilon(1e-12));
+      CHECK(friction_x(r, r0) == doctest::Approx(-kt * l * s0).epsilon(1e-12));
+      CHECK(r.dissipation == doctest::Approx(0.5 * kt * s0 * s0 * (1.6 - l)).epsilon(1e-12));
+    }
+  }
+
+  TEST_CASE("friction: the recorded dissipation plus the spring energy is the leapfrog work of the friction forces (rel 1e-12)") {
+    // A contactor turning, sliding and pressing over a fixed target for 1 s, its edge 0 in
+    // contact: the trapezoid work sum (F_{n-1} + F_n) / 2 . (x_n - x_{n-1}) of the friction part
+    // of its nodal forces equals the dissipation recorded plus the energy left in the springs,
+    // at any step (the one-sided rule was off by O(dt) where the bodies turn).
+    for (const double dt : {4e-3, 1e-3}) {
+      CAPTURE(dt);
+      const Tri b{{{-2.0, -1.0}, {4.0, 0.0}, {-2.0, 0.0}}};  // fixed; its edge 1 is the surface
+      auto at = [](double t) {
+        const double cx = -0.5 + t, cy = 0.8 - 0.05 * std::sin(3 * t) - 0.02 * t, th = 0.3 * t;
+        const double px[3] = {-1.0, 1.0, 0.0}, py[3] = {-0.78, -0.78, 1.5};
+        Tri a;
+        for (int q = 0; q < 3; ++q)
+          a.p[q] = {cx + px[q] * std::cos(th) - py[q] * std::sin(th),
+                    cy + px[q] * std::sin(th) + py[q] * std::cos(th)};
+        return a;
+      };
+      PairInput in{};
+      in.b = b;
+      in.penalty = 1.0;
+      in.mu = 0.3;
+      in.tangential_stiffness = 50.0;
+      in.dt = dt;
+      in.edges_a = 1;
+      in.edges_b = 7;
+      PairState st{};
+      double dissipated = 0.0, work = 0.0;
+      P2 f_prev[3] = {};
+      Tri prev = at(-dt);
+      const int n = static_cast<int>(std::lround(1.0 / dt));
+      int capped = 0;
+      for (int step = 0; step <= n; ++step) {
+        const Tri a = at(step * dt);
+        in.a = a;
+        for (int q = 0; q < 3; ++q)
+          in.va[q] = {(a.p[q].x - prev.p[q].x) / dt, (a.p[q].y - prev.p[q].y) / dt};
+        const PairResult r = pair_forces(in, st), r0 = pair_forces_frictionless(in);
+        for (int q = 0; q < 3; ++q) {
+          const P2 f = sub(r.fa[q], r0.fa[q]);
+          if (step > 0)
+            work += 0.5 * ((f_prev[q].x + f.x) * (a.p[q].x - prev.p[q].x) +
+                           (f_prev[q].y + f.y) * (a.p[q].y - prev.p[q].y));
+          f_prev[q] = f;
+        }
+        dissipated += r.dissipation;
+        if (r.dissipation > 0.0) ++capped;
+        prev = a;
+      }
+      double state[12];
+      for (int k = 0; k < 6; ++k) state[k] = st.slip[k], state[6 + k] = st.length[k];
+      const double stored = tangential_energy(state, in.tangential_stiffness);
+      CHECK(capped > n / 2);  // it slides most of the time
+      CHECK(-work == doctest::Approx(dissipated + stored).epsilon(1e-12));
+    }
+  }
+
   TEST_CASE("degenerate configurations give finite forces and energies") {
     const Tri a{{{0, 0}, {1, 0}, {0, 1}}};
     auto check = [](const Tri& x, const Tri& y, bool expect_zero, double energy = 0.0,
                     bool area_only = false) {
       PairInput in = make_input(x, y);
       in.mu = 0.3;
-      in.tangential_penalty = kP;
+      in.tangential_stiffness = kP;
       in.dt = 1e-3;
       for (int k = 0; k < 3; ++k) {
         in.va[k] = {1.0, -0.5};

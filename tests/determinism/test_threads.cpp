@@ -18,7 +18,7 @@ struct Snapshot {
   std::vector<double> x, y, vx, vy;
   double energy = 0, friction = 0;
   std::size_t pairs = 0;
-  std::vector<std::array<double, 6>> slip;
+  std::vector<FrictionState> slip;
   std::vector<std::array<double, 2>> interface_force;
 };
 

@@ -6,6 +6,8 @@
 // sense.
 #include <doctest/doctest.h>
 
+#include <fstream>
+
 #include "engine/errors.hpp"
 #include "physics/penetration.hpp"
 #include "tests/stability/stability_support.hpp"
@@ -124,5 +126,55 @@ TEST_SUITE("stability") {
     INFO(okl);
     CHECK(ok == 0);
     CHECK(okl.find("worst penetration") != std::string::npos);
+  }
+}
+
+TEST_SUITE("stability") {
+  // Issue 17: two separated bodies with a contact law and nothing moving them. The contact
+  // systems are rightly planned out (they can never meet), so dt is chosen without the contact
+  // limit; a penalty 100 x the modulus puts the contact step far below that dt, and a guard
+  // that checked it anyway stopped the run at step 0 (exit 3).
+  const std::string kApart = test::kSoftMaterial + R"(
+[run]
+end_time = "2 ms"
+[contact]
+penalty = "100 MPa"
+friction = 0.3
+[[body]]
+name = "a"
+material = "m"
+shape = "disk"
+center = ["-6 mm", 0]
+radius = "5 mm"
+element_size = "1 mm"
+[[body]]
+name = "b"
+material = "m"
+shape = "disk"
+center = ["6 mm", 0]
+radius = "5 mm"
+element_size = "1 mm"
+)";
+
+  TEST_CASE("guards check no contact step when the plan has no contact: separated bodies run") {
+    auto sim = test::make_sim(kApart);
+    bool contact_in = true;
+    for (const auto& c : sim->choices())
+      if (c.name == "contact_search") contact_in = c.active;
+    CHECK_FALSE(contact_in);
+    // The contact step the guard used to check is below 2/3 dt here.
+    CHECK(sim->budget().limited_by == "element");
+    CHECK(message_of(*sim) == "");
+    CHECK(sim->world().guard.stiff_element < 0);
+    // The same through the CLI: exit 0.
+    test::TempDir dir("apart");
+    {
+      std::ofstream(dir.path / "apart.toml") << kApart;
+    }
+    const int rc = test::run_gouge("run '" + (dir.path / "apart.toml").string() + "' -o '" +
+                                       (dir.path / "apart.h5").string() + "' -q",
+                                   dir.path / "log.txt");
+    CHECK(rc == 0);
+    MESSAGE(test::slurp(dir.path / "log.txt"));
   }
 }
