@@ -4,6 +4,7 @@
 
 #include "physics/block_reduce.hpp"
 #include "physics/chunks.hpp"
+#include "physics/contact_energy.hpp"
 #include "physics/gather.hpp"
 
 namespace gouge {

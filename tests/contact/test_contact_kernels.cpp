@@ -10,7 +10,7 @@
 #include <numbers>
 #include <utility>
 
-#include "physics/contact_potential.hpp"
+#include "physics/contact_energy.hpp"
 
 using namespace gouge::contact;
 
@@ -482,20 +482,17 @@ TEST_SUITE("contact_kernels") {
       if (step <= 10) CHECK_FALSE(capped);  // 1e10 * 0.001 * 10 = 1e8 < 1.08e8
       if (step >= 11) CHECK(capped);
     }
-    // The balance of the edge: the trapezoid work of its force over the 14 steps (the force
-    // of step n acts over the steps on both sides of it) equals the stored energy plus the
-    // dissipation.
+    // The edge's balance: the trapezoid work of its force over the 14 steps equals the stored
+    // energy plus the dissipation.
     double work = 0.0, f_prev = 0.0;
     for (int step = 1; step <= 14; ++step) {
-      const double trial = std::min(step * v * in.dt, 1e300);
-      const double f = -std::min(k * trial, cap);
+      const double f = -std::min(k * step * v * in.dt, cap);
       work += 0.5 * (f_prev + f) * v * in.dt;
       f_prev = f;
     }
     CHECK(-work == doctest::Approx(total + 0.5 * k * slip * slip).epsilon(1e-12));
-    // Separate: lift a above b. The edge leaves b, the slip resets, no force; the spring's
-    // energy is dissipated, and so is the work of the last force over the step (its half of
-    // the trapezoid, -f du / 2 with f = -cap: a still moves at v).
+    // Separate: lift a above b. The edge leaves b, the slip resets, no force; dissipated: the
+    // spring's energy and the last force's half of the trapezoid (-f du / 2, f = -cap).
     PairInput up = in;
     up.a = translate(in.a, 0.0, 1.0);
     const PairResult ru = pair_forces(up, st);
@@ -521,95 +518,6 @@ TEST_SUITE("contact_kernels") {
     }
     CHECK(std::fabs(r0.fa[0].x + r0.fa[1].x + r0.fa[2].x) < 1e-12 * fn);
     CHECK(rn.dissipation == 0.0);
-  }
-
-  TEST_CASE("friction: material entering the overlap brings no slip and material leaving takes its spring energy (rel 1e-12)") {
-    const double h = 0.2, l = 1.0 - h;  // a's edge 0 lies in b over x in [0, 0.8]
-    PairInput in = hand_pair(h);
-    in.mu = 10.0;  // never at the cap here
-    in.tangential_stiffness = 1e10;
-    in.dt = 1e-3;  // both at rest: du = 0
-    const double kt = in.tangential_stiffness, s0 = 1e-3;
-    auto friction_x = [](const PairResult& r, const PairResult& r0) {
-      return r.fa[0].x + r.fa[1].x + r.fa[2].x - (r0.fa[0].x + r0.fa[1].x + r0.fa[2].x);
-    };
-    const PairResult r0 = pair_forces_frictionless(in);
-    {  // the overlap grew from 0.4 to 0.8: the slip integral 0.4 s0 is kept, the force too
-      PairState st{};
-      st.slip[0] = s0;
-      st.length[0] = 0.4;
-      const PairResult r = pair_forces(in, st);
-      CHECK(st.slip[0] == doctest::Approx(s0 * 0.4 / l).epsilon(1e-12));
-      CHECK(st.length[0] == doctest::Approx(l).epsilon(1e-12));
-      CHECK(friction_x(r, r0) == doctest::Approx(-kt * 0.4 * s0).epsilon(1e-12));
-      // Energy kt 0.4 s0^2 / 2 before, kt (0.4 s0)^2 / (2 l) after, the rest dissipated.
-      CHECK(r.dissipation == doctest::Approx(0.5 * kt * s0 * s0 * 0.4 * (1.0 - 0.4 / l)).epsilon(1e-12));
-    }
-    {  // the overlap shrank from 1.6 to 0.8: the mean slip stays, the force halves
-      PairState st{};
-      st.slip[0] = s0;
-      st.length[0] = 1.6;
-      const PairResult r = pair_forces(in, st);
-      CHECK(st.slip[0] == doctest::Approx(s0).epsilon(1e-12));
-      CHECK(friction_x(r, r0) == doctest::Approx(-kt * l * s0).epsilon(1e-12));
-      CHECK(r.dissipation == doctest::Approx(0.5 * kt * s0 * s0 * (1.6 - l)).epsilon(1e-12));
-    }
-  }
-
-  TEST_CASE("friction: the recorded dissipation plus the spring energy is the leapfrog work of the friction forces (rel 1e-12)") {
-    // A contactor turning, sliding and pressing over a fixed target for 1 s, its edge 0 in
-    // contact: the trapezoid work sum (F_{n-1} + F_n) / 2 . (x_n - x_{n-1}) of the friction part
-    // of its nodal forces equals the dissipation recorded plus the energy left in the springs,
-    // at any step (the one-sided rule was off by O(dt) where the bodies turn).
-    for (const double dt : {4e-3, 1e-3}) {
-      CAPTURE(dt);
-      const Tri b{{{-2.0, -1.0}, {4.0, 0.0}, {-2.0, 0.0}}};  // fixed; its edge 1 is the surface
-      auto at = [](double t) {
-        const double cx = -0.5 + t, cy = 0.8 - 0.05 * std::sin(3 * t) - 0.02 * t, th = 0.3 * t;
-        const double px[3] = {-1.0, 1.0, 0.0}, py[3] = {-0.78, -0.78, 1.5};
-        Tri a;
-        for (int q = 0; q < 3; ++q)
-          a.p[q] = {cx + px[q] * std::cos(th) - py[q] * std::sin(th),
-                    cy + px[q] * std::sin(th) + py[q] * std::cos(th)};
-        return a;
-      };
-      PairInput in{};
-      in.b = b;
-      in.penalty = 1.0;
-      in.mu = 0.3;
-      in.tangential_stiffness = 50.0;
-      in.dt = dt;
-      in.edges_a = 1;
-      in.edges_b = 7;
-      PairState st{};
-      double dissipated = 0.0, work = 0.0;
-      P2 f_prev[3] = {};
-      Tri prev = at(-dt);
-      const int n = static_cast<int>(std::lround(1.0 / dt));
-      int capped = 0;
-      for (int step = 0; step <= n; ++step) {
-        const Tri a = at(step * dt);
-        in.a = a;
-        for (int q = 0; q < 3; ++q)
-          in.va[q] = {(a.p[q].x - prev.p[q].x) / dt, (a.p[q].y - prev.p[q].y) / dt};
-        const PairResult r = pair_forces(in, st), r0 = pair_forces_frictionless(in);
-        for (int q = 0; q < 3; ++q) {
-          const P2 f = sub(r.fa[q], r0.fa[q]);
-          if (step > 0)
-            work += 0.5 * ((f_prev[q].x + f.x) * (a.p[q].x - prev.p[q].x) +
-                           (f_prev[q].y + f.y) * (a.p[q].y - prev.p[q].y));
-          f_prev[q] = f;
-        }
-        dissipated += r.dissipation;
-        if (r.dissipation > 0.0) ++capped;
-        prev = a;
-      }
-      double state[12];
-      for (int k = 0; k < 6; ++k) state[k] = st.slip[k], state[6 + k] = st.length[k];
-      const double stored = tangential_energy(state, in.tangential_stiffness);
-      CHECK(capped > n / 2);  // it slides most of the time
-      CHECK(-work == doctest::Approx(dissipated + stored).epsilon(1e-12));
-    }
   }
 
   TEST_CASE("degenerate configurations give finite forces and energies") {

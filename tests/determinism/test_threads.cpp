@@ -86,7 +86,14 @@ TEST_SUITE("determinism") {
     const Snapshot one = run("fault/reduced.toml", {}, 1, 300);
     CHECK(one.x.size() > 4 * kBlock);
     CHECK(one.pairs > 2 * 256);  // several of contact_force's 256-pair blocks
-    CHECK(one.friction > 0);
+    // The friction path ran: its springs hold slip. (In these first 300 steps nothing slides,
+    // so /energy/friction is zero to round-off, about 1e-22 J/m of either sign against a
+    // kinetic energy of 1e-13 J/m; the one-sided rule before issue 17 could not go below 0.)
+    bool slipping = false;
+    for (const auto& s : one.slip)
+      for (int k = 0; k < 6; ++k) slipping = slipping || s[k] != 0.0;
+    CHECK(slipping);
+    CHECK(std::fabs(one.friction) < 1e-18);
     for (int threads : {2, 4}) {
       CAPTURE(threads);
       check_same(one, run("fault/reduced.toml", {}, threads, 300));
