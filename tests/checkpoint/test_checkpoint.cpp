@@ -89,14 +89,21 @@ TEST_SUITE("checkpoint") {
     const fs::path whole = tmp.path / "whole.h5", split = tmp.path / "split.h5";
     double friction = 0;
     std::size_t pairs = 0;
+    bool slipping = false;
     {
       Simulation sim(spec);
       opt.output_path = whole.string();
       sim.run(opt);
       friction = sim.world().contact.friction_dissipated;
       pairs = sim.world().pairs.size();
+      for (const auto& s : sim.world().pairs.slip)
+        for (int k = 0; k < 6; ++k) slipping = slipping || s[k] != 0.0;
     }
-    CHECK(friction > 0);
+    // The friction state is live (the springs hold slip); nothing slides in these 400 steps, so
+    // the recorded dissipation is zero to round-off, of either sign (issue 17: it is the
+    // leapfrog work less the springs' energy, no longer a sum of non-negative terms).
+    CHECK(slipping);
+    CHECK(std::fabs(friction) < 1e-18);
     CHECK(pairs > 100);
     {
       Simulation sim(spec);
