@@ -194,15 +194,34 @@ void build_contact(const SceneSpec& spec, World& w) {
     for (std::size_t i = 0; i < nm * nm; ++i) {
       laws.penalty[i] = *c.penalty;
       laws.mu[i] = c.friction;
-      laws.tangential_penalty[i] = c.tangential_penalty.value_or(*c.penalty);
+      laws.tangential_stiffness[i] = c.tangential_stiffness.value_or(-1.0);  // < 0: default
     }
   for (const auto& l : spec.contact_laws) {
     const MaterialId a = w.materials.find(l.material_a), b = w.materials.find(l.material_b);
     for (const auto idx : {laws.index(a, b), laws.index(b, a)}) {
       laws.penalty[idx] = l.penalty;
       laws.mu[idx] = l.friction;
-      laws.tangential_penalty[idx] = l.tangential_penalty.value_or(l.penalty);
+      laws.tangential_stiffness[idx] = l.tangential_stiffness.value_or(-1.0);
     }
+  }
+  // The default tangential stiffness per unit length: the law's penalty over the mean length of
+  // the boundary edges of its two materials, so that a whole edge of that length carries the
+  // spring p of the per-edge rule this replaces (docs/physics.md section 2.8).
+  {
+    const BoundaryEdgeSums edges = boundary_edges_per_material(w);
+    double all_length = 0.0;
+    std::size_t all_count = 0;
+    for (std::size_t m = 0; m < nm; ++m) all_length += edges.length[m], all_count += edges.count[m];
+    for (std::size_t a = 0; a < nm; ++a)
+      for (std::size_t b = 0; b < nm; ++b) {
+        double& kt = laws.tangential_stiffness[a * nm + b];
+        if (!(kt < 0.0)) continue;
+        double len = edges.length[a] + (a != b ? edges.length[b] : 0.0);
+        std::size_t n = edges.count[a] + (a != b ? edges.count[b] : 0);
+        if (n == 0) len = all_length, n = all_count;
+        kt = n > 0 && len > 0.0 ? laws.penalty[a * nm + b] / (len / static_cast<double>(n))
+                                : laws.penalty[a * nm + b];
+      }
   }
   // Every pair of materials of two different bodies can touch (unless both are fixed): each
   // needs a law. The bodies fall into classes (material, fixed or not); a pair of classes

@@ -2,11 +2,13 @@
 // The time step of a built scene: the dt budget of the undeformed mesh (element, damping and
 // contact limits, docs/physics.md section 4.7), the step chosen from it or from run.dt, the
 // ranges a step must keep (engine/scene/value_ranges.hpp) and the number of steps.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "engine/errors.hpp"
 #include "engine/scene/scene_builder.hpp"
@@ -27,7 +29,7 @@ std::string num4(double v) {
 
 }  // namespace
 
-DtBudget compute_dt_budget(const World& w, bool contact) {
+DtBudget compute_dt_budget(const World& w, bool contact, bool friction) {
   DtBudget b;
   const double inf = std::numeric_limits<double>::infinity();
   auto limit_of = [&](const char* kind) {
@@ -70,19 +72,29 @@ DtBudget compute_dt_budget(const World& w, bool contact) {
   // largest penalty the material meets. Rigid bodies keep the limit of their boundary
   // triangles' own lumped masses: conservative, since a rigid body's effective mass at a
   // contact point is far larger.
+  // With friction, the tangential spring's rule too (cst::tangential_step: sqrt(rho h / (3 kt))),
+  // with the largest tangential stiffness the material meets where mu > 0.
   if (w.contact_laws.materials > 0 && contact) {
     const MaterialPenalty pmax = largest_penalty_per_material(w);
+    std::vector<double> kmax = largest_tangential_stiffness_per_material(w);
+    if (!friction) std::fill(kmax.begin(), kmax.end(), 0.0);
     for (const auto ei : contact_capable_elements(w)) {
       const auto e = static_cast<std::size_t>(ei);
       const Material& mat = w.materials[el.material[e]];
       const double pen = pmax.penalty[el.material[e].index()];
       if (!(pen > 0)) continue;
+      const double kt = kmax[el.material[e].index()];
       const double h = cst::min_altitude(tri(e));
       const double before = cont.limit;
-      take(cont, cst::contact_step(h, mat.density, pen), e,
+      bool tangential = false;
+      take(cont, cst::contact_step(h, mat.density, pen, kt, 1.0, tangential), e,
            mat.name + "' against '" + pmax.partner[el.material[e].index()], h,
            std::sqrt(pen / mat.density), 0.0);
-      if (cont.limit < before) cont.penalty = pen;
+      if (cont.limit < before) {
+        cont.penalty = pen;
+        cont.tangential_stiffness = kt;
+        cont.tangential = tangential;
+      }
     }
   }
   b.limits.push_back(elem);
@@ -108,6 +120,10 @@ namespace {
 
 // The keys that set a stable-step limit, for messages.
 std::string limit_keys(const DtLimit& l) {
+  if (l.kind == "contact" && l.tangential)
+    return "the tangential stiffness of materials '" + l.material +
+           "' (contact.tangential_stiffness or a [[contact_law]] tangential_stiffness) and "
+           "material density";
   if (l.kind == "contact")
     return "the penalty of materials '" + l.material +
            "' (contact.penalty or a [[contact_law]] penalty) and material density";
@@ -172,11 +188,11 @@ void check_wave_speeds(const SceneSpec& spec, const World& w) {
 
 }  // namespace
 
-void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact) {
+void choose_time_step(const SceneSpec& spec, BuiltScene& out, bool contact, bool friction) {
   World& w = *out.world;
   check_wave_speeds(spec, w);
   // Time step (docs/physics.md section 4).
-  out.budget = compute_dt_budget(w, contact);
+  out.budget = compute_dt_budget(w, contact, friction);
   DtBudget& bud = out.budget;
   if (!std::isfinite(bud.limit) && !spec.run.dt)
     throw InputError(spec.path + ": the scene has no stable-step limit (no deformable body" +

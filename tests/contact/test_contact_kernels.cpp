@@ -10,7 +10,7 @@
 #include <numbers>
 #include <utility>
 
-#include "physics/contact_potential.hpp"
+#include "physics/contact_energy.hpp"
 
 using namespace gouge::contact;
 
@@ -65,7 +65,7 @@ PairInput make_input(const Tri& a, const Tri& b) {
   in.edges_a = in.edges_b = 7;
   in.penalty = kP;
   in.mu = 0.0;
-  in.tangential_penalty = 0.0;
+  in.tangential_stiffness = 0.0;
   in.dt = 0.0;
   return in;
 }
@@ -240,7 +240,7 @@ TEST_SUITE("contact_kernels") {
     for (int n = 0; n < 1000; ++n) {
       PairInput in = random_overlapping_pair(r);
       in.mu = r.uniform(0.0, 0.6);
-      in.tangential_penalty = kP * r.uniform(0.1, 10.0);
+      in.tangential_stiffness = kP * r.uniform(0.1, 10.0);
       in.dt = 1e-4;
       for (int k = 0; k < 3; ++k) {
         in.va[k] = {r.uniform(-5, 5), r.uniform(-5, 5)};
@@ -248,6 +248,7 @@ TEST_SUITE("contact_kernels") {
       }
       PairState st{};
       for (double& s : st.slip) s = r.uniform(-1e-3, 1e-3);
+      for (double& l : st.length) l = r.uniform(0.0, 0.5);
       for (int step = 0; step < 2; ++step) {
         const PairResult res = pair_forces(in, st);
         REQUIRE(res.overlap);
@@ -393,7 +394,7 @@ TEST_SUITE("contact_kernels") {
       in.edges_a = static_cast<std::uint8_t>(1 + n % 7);
       in.edges_b = static_cast<std::uint8_t>(1 + (n / 7) % 7);
       in.mu = 0.3;
-      in.tangential_penalty = kP;
+      in.tangential_stiffness = kP;
       in.dt = 1e-4;
       for (int k = 0; k < 3; ++k) {
         in.va[k] = {r.uniform(-5, 5), r.uniform(-5, 5)};
@@ -412,6 +413,8 @@ TEST_SUITE("contact_kernels") {
       for (int k = 0; k < 3; ++k) {
         s1.slip[k] = s2.slip[k + 3] = r.uniform(-1e-3, 1e-3);
         s1.slip[k + 3] = s2.slip[k] = r.uniform(-1e-3, 1e-3);
+        s1.length[k] = s2.length[k + 3] = r.uniform(0.0, 0.5);
+        s1.length[k + 3] = s2.length[k] = r.uniform(0.0, 0.5);
       }
       const PairResult r1 = pair_forces(in, s1), r2 = pair_forces(sw, s2);
       const double tol = 1e-13 * std::fmax(max_force(r1), 1.0);
@@ -431,56 +434,76 @@ TEST_SUITE("contact_kernels") {
     }
   }
 
-  TEST_CASE("friction: linear below the cap and capped at mu fn with dissipation and reset (rel 1e-12)") {
+  TEST_CASE("friction: linear below the cap and capped at mu fn with trapezoid dissipation and reset (rel 1e-12)") {
     const double h = 0.2, c = 0.5 * (1.0 - h);
     PairInput in = hand_pair(h);
     const double fn = kP * hand_integral(h);  // 0.36 p
+    const double l = 1.0 - h;                 // the part of a's edge 0 inside b, 0.8
     in.mu = 0.3;
-    in.tangential_penalty = 1e10;
+    in.tangential_stiffness = 1e10 / l;  // per unit length: the edge's spring is k = 1e10 N/m/m
+    const double k = in.tangential_stiffness * l;
     in.dt = 1e-3;
     const double v = 1.0;  // a slides along +x (its edge tangent) over b at rest
-    for (int k = 0; k < 3; ++k) in.va[k] = {v, 0.0};
-    const double cap = in.mu * fn, slip_cap = cap / in.tangential_penalty;  // 0.0108 m
+    for (int q = 0; q < 3; ++q) in.va[q] = {v, 0.0};
+    const double cap = in.mu * fn, slip_cap = cap / k;  // 0.0108 m
     const double ss = (c + 1.0) / 3.0;  // first-moment point of the normal force on the edge
     const double wt[3] = {1.0 - h - c, c, h};  // target weights at x(s*) = (c, h)
     const PairResult r0 = pair_forces_frictionless(in);
     PairState st{};
-    double slip = 0.0;
+    double slip = 0.0, total = 0.0;
     for (int step = 1; step <= 14; ++step) {
       CAPTURE(step);
       const PairResult r = pair_forces(in, st);
-      const double trial = slip + v * in.dt;
-      const bool capped = in.tangential_penalty * trial > cap;
-      const double ft = capped ? -cap : -in.tangential_penalty * trial;
-      const double diss = capped ? cap * (trial - slip_cap) : 0.0;
-      slip = capped ? slip_cap : trial;
+      const double du = v * in.dt, trial = slip + du;
+      const bool capped = k * trial > cap;
+      const double ft = capped ? -cap : -k * trial;
+      const double next = capped ? slip_cap : trial;
+      // The trapezoid work of the force over the step, less the spring energy's change.
+      const double diss =
+          capped ? 0.5 * (k * slip - ft) * du - 0.5 * k * (next * next - slip * slip) : 0.0;
+      slip = next;
+      total += r.dissipation;
       CHECK(st.slip[0] == doctest::Approx(slip).epsilon(1e-12));
+      CHECK(st.length[0] == doctest::Approx(l).epsilon(1e-12));
       CHECK(st.slip[1] == 0.0);
       CHECK(st.slip[3] == 0.0);
-      CHECK(r.dissipation == doctest::Approx(diss).epsilon(1e-12));
+      CHECK(st.length[1] == 0.0);
+      if (capped) CHECK(r.dissipation == doctest::Approx(diss).epsilon(1e-12));
+      else CHECK(std::fabs(r.dissipation) <= 1e-12 * cap * du);
       // The friction part: the total minus the frictionless (normal and area) force.
       CHECK(std::fabs(r.fa[0].x + r.fa[1].x + r.fa[2].x - ft) < 1e-12 * fn);
       CHECK(std::fabs(r.fa[0].x - r0.fa[0].x - (1.0 - ss) * ft) < 1e-12 * fn);
       CHECK(std::fabs(r.fa[1].x - r0.fa[1].x - ss * ft) < 1e-12 * fn);
-      for (int k = 0; k < 3; ++k) {
-        CHECK(std::fabs(r.fb[k].x - r0.fb[k].x + wt[k] * ft) < 1e-12 * fn);
-        CHECK(r.fa[k].y == r0.fa[k].y);  // the normal part is exactly the frictionless force
-        CHECK(r.fb[k].y == r0.fb[k].y);
+      for (int q = 0; q < 3; ++q) {
+        CHECK(std::fabs(r.fb[q].x - r0.fb[q].x + wt[q] * ft) < 1e-12 * fn);
+        CHECK(r.fa[q].y == r0.fa[q].y);  // the normal part is exactly the frictionless force
+        CHECK(r.fb[q].y == r0.fb[q].y);
       }
       if (step <= 10) CHECK_FALSE(capped);  // 1e10 * 0.001 * 10 = 1e8 < 1.08e8
       if (step >= 11) CHECK(capped);
     }
-    // Separate: lift a above b. The edge leaves b, the slip resets, no force.
+    // The edge's balance: the trapezoid work of its force over the 14 steps equals the stored
+    // energy plus the dissipation.
+    double work = 0.0, f_prev = 0.0;
+    for (int step = 1; step <= 14; ++step) {
+      const double f = -std::min(k * step * v * in.dt, cap);
+      work += 0.5 * (f_prev + f) * v * in.dt;
+      f_prev = f;
+    }
+    CHECK(-work == doctest::Approx(total + 0.5 * k * slip * slip).epsilon(1e-12));
+    // Separate: lift a above b. The edge leaves b, the slip resets, no force; dissipated: the
+    // spring's energy and the last force's half of the trapezoid (-f du / 2, f = -cap).
     PairInput up = in;
     up.a = translate(in.a, 0.0, 1.0);
     const PairResult ru = pair_forces(up, st);
     CHECK_FALSE(ru.overlap);
     CHECK(st.slip[0] == 0.0);
+    CHECK(st.length[0] == 0.0);
     CHECK(max_force(ru) == 0.0);
+    CHECK(ru.dissipation == doctest::Approx(0.5 * k * slip * slip + 0.5 * cap * v * in.dt).epsilon(1e-12));
     const PairResult rb = pair_forces(in, st);  // back in contact: slip starts from zero
     CHECK(st.slip[0] == doctest::Approx(v * in.dt).epsilon(1e-12));
-    CHECK(rb.fa[0].x + rb.fa[1].x + rb.fa[2].x ==
-          doctest::Approx(-in.tangential_penalty * v * in.dt).epsilon(1e-12));
+    CHECK(rb.fa[0].x + rb.fa[1].x + rb.fa[2].x == doctest::Approx(-k * v * in.dt).epsilon(1e-12));
     // mu = 0: identical to the frictionless variant, slips reset.
     PairInput nf = in;
     nf.mu = 0.0;
@@ -503,7 +526,7 @@ TEST_SUITE("contact_kernels") {
                     bool area_only = false) {
       PairInput in = make_input(x, y);
       in.mu = 0.3;
-      in.tangential_penalty = kP;
+      in.tangential_stiffness = kP;
       in.dt = 1e-3;
       for (int k = 0; k < 3; ++k) {
         in.va[k] = {1.0, -0.5};
