@@ -21,7 +21,9 @@ inline std::string cut(std::string_view text, std::size_t max = 200) {
 
 // `text` cut as above, in single quotes: the form paths and names take in messages.
 inline std::string quote_cut(std::string_view text, std::size_t max = 200) {
-  return "'" + cut(text, max) + "'";
+  std::string out = "'";  // (not "'" + cut(...): GCC 12 warns, -Wrestrict, a false positive)
+  out += cut(text, max);
+  return out += '\'';
 }
 
 // Empty when `path` is a regular file (links followed); otherwise what it is instead, as a
