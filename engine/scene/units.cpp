@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 
 namespace gouge {
 namespace {
@@ -129,6 +130,10 @@ std::string describe(Dimension d) {
 }
 
 Quantity parse_quantity(std::string_view text) {
+  if (text.size() > kMaxQuantityLength)
+    fail(text, "quantity string too long",
+         ": " + std::to_string(text.size()) + " characters, at most " +
+             std::to_string(kMaxQuantityLength));
   std::size_t i = 0;
   const std::size_t n = text.size();
   while (i < n && is_space(text[i])) ++i;
@@ -175,15 +180,26 @@ Quantity parse_quantity(std::string_view text) {
       while (tok_end < n && !is_space(text[tok_end]) && text[tok_end] != '*' &&
              text[tok_end] != '/')
         ++tok_end;
-      if (e_ec != std::errc() || stop != tok_end)
+      if (e_ec == std::errc::result_out_of_range && stop == tok_end) exponent = kMaxExponent + 1;
+      else if (e_ec != std::errc() || stop != tok_end)
         fail(text, "bad exponent in '" + std::string(text.substr(i, tok_end - i)) +
                        "' (expected an integer, e.g. m^-3)");
       j = stop;
+      if (std::abs(exponent) > kMaxExponent)
+        fail(text, "exponent out of range in '" + std::string(text.substr(i, tok_end - i)) + "'",
+             " (each exponent and each base unit's summed exponent must satisfy |e| <= " +
+                 std::to_string(kMaxExponent) + ")");
     }
     if (denominator) exponent = -exponent;
     dim.kg += unit->dim.kg * exponent;
     dim.m += unit->dim.m * exponent;
     dim.s += unit->dim.s * exponent;
+    if (std::abs(dim.kg) > kMaxExponent || std::abs(dim.m) > kMaxExponent ||
+        std::abs(dim.s) > kMaxExponent)
+      fail(text, "summed exponent out of range (" + to_string(dim) + " after '" +
+                     std::string(text.substr(i, j - i)) + "')",
+           " (each exponent and each base unit's summed exponent must satisfy |e| <= " +
+               std::to_string(kMaxExponent) + ")");
     for (int k = 0; k < std::abs(exponent); ++k) (exponent > 0 ? num : den) *= unit->factor;
     want_factor = false;
     i = j;
@@ -263,9 +279,6 @@ std::string describe_node(const toml::node& node) {
   return clipped(os.str());
 }
 
-std::string clipped(std::string_view text, std::size_t max) {
-  if (text.size() <= max) return std::string(text);
-  return std::string(text.substr(0, max)) + "... (" + std::to_string(text.size()) + " characters)";
-}
+std::string clipped(std::string_view text, std::size_t max) { return cut(text, max); }
 
 }  // namespace gouge

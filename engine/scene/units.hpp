@@ -4,6 +4,7 @@
 #pragma once
 #include <toml++/toml.h>
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -45,6 +46,11 @@ std::string dimension_name(Dimension d);
 // factor after the first '/' is in the denominator: "kg/m/s^2" = "kg/m s^2" = kg m^-1 s^-2.
 // Units: m cm mm um km, s ms us ns min h, kg g, N kN MN, Pa kPa MPa GPa, J kJ, W, Hz kHz,
 // rad, deg (pi/180), % (0.01). No units: dimensionless. Throws InputError naming the bad token.
+// Bounds (a hostile string must neither wrap the exponents around nor take long): at most
+// kMaxQuantityLength characters, each exponent and the summed exponent of each base unit
+// within +-kMaxExponent (a pressure is kg m^-1 s^-2).
+inline constexpr std::size_t kMaxQuantityLength = 64;
+inline constexpr int kMaxExponent = 12;
 Quantity parse_quantity(std::string_view text);
 
 // A TOML number (taken as SI as is) or quantity string of dimension `expected`, as an SI value.

@@ -123,6 +123,48 @@ TEST_SUITE("scene") {
     CHECK(error_of("5em").find("unknown unit 'em'") != std::string::npos);
   }
 
+  TEST_CASE("unit strings are bounded in length and exponents so none wraps around or takes long") {
+    // Within the bounds: exponents of +-12, also summed, and 64 characters.
+    CHECK(parse_quantity("1 m^12").dim == Dimension{0, 12, 0});
+    CHECK(parse_quantity("1 m^-12").dim == Dimension{0, -12, 0});
+    CHECK(parse_quantity("2 m^6 m^6").dim == Dimension{0, 12, 0});
+    CHECK(parse_quantity("1 m^12 m^-12 m^12 m^-12").dim == kDimensionless);  // sums stay in bound
+    CHECK(parse_quantity("1 kg m^-1 s^-2 " + std::string(49, ' ')).dim == kPressure);
+    // Each exponent: the one whose wrapped sum was a pressure (m^-1 after 2^32) and took 4e9
+    // multiplications, one past the int range, and one just past the bound.
+    const std::string bound = "|e| <= 12";
+    for (const char* s : {"1 Pa m^2147483647 m^2147483647 m^2", "1 m^2147483648", "1 m^13",
+                          "1 m^-13", "1 /m^13", "1 m^99999999999999999999"}) {
+      CAPTURE(s);
+      const std::string e = error_of(s);
+      CHECK(e.find("exponent out of range") != std::string::npos);
+      CHECK(e.find(bound) != std::string::npos);
+    }
+    CHECK(error_of("1 m^13").find("exponent out of range in 'm^13'") != std::string::npos);
+    // Summed: each factor within the bound, a base unit past it.
+    for (const char* s : {"1 m^12 m", "1 s^12 s^12 s^-24", "1 kg^7 kg^6 kg^-13", "1 N^7 N^6",
+                          "1 Pa^7 Pa^6", "1 /s^12/s"}) {
+      CAPTURE(s);
+      const std::string e = error_of(s);
+      CHECK(e.find("summed exponent out of range") != std::string::npos);
+      CHECK(e.find(bound) != std::string::npos);
+    }
+    CHECK(error_of("1 m^12 m").find("(m^13 after 'm')") != std::string::npos);
+    // Length: 65 characters, and a few hundred characters of ^N (minutes before the fix).
+    const std::string long_ok = "1 kg m^-1 s^-2 " + std::string(49, ' ');
+    REQUIRE(long_ok.size() == kMaxQuantityLength);
+    CHECK(error_of(long_ok + " ").find("too long") != std::string::npos);
+    std::string many = "1 MPa";
+    while (many.size() < 400) many += " m^999999999 m^-999999999";
+    CHECK(error_of(many).find("quantity string too long") != std::string::npos);
+    CHECK(error_of(many).find(std::to_string(many.size()) + " characters, at most 64") !=
+          std::string::npos);
+    CHECK(error_of(std::string(200000, '1')).size() < 400);
+    // The key names the bound through value_as.
+    CHECK(value_error("\"1 m^13\"", kLength).find("scene.toml:12: key 'material.young': exponent") ==
+          0);
+  }
+
   TEST_CASE("dimensions print and describe themselves") {
     CHECK(to_string(kPressure) == "kg m^-1 s^-2");
     CHECK(to_string(kVelocity) == "m s^-1");
