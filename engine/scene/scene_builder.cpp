@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/mesh/mesh.hpp"
 #include "engine/mesh/mesh_mirror.hpp"
 #include "engine/mesh/mesh_order.hpp"
@@ -27,10 +28,14 @@ std::string where(const SceneSpec& spec, int line) {
   return line > 0 ? spec.path + ":" + std::to_string(line) : spec.path;
 }
 
-std::string set_names(const MeshData& m) {
+// The names of a mesh's node sets (every set), or of its edge sets only; cut for messages.
+std::string set_names(const MeshData& m, bool edges_only = false) {
   std::string s;
-  for (const auto& [name, nodes] : m.node_sets) s += (s.empty() ? "" : ", ") + name;
-  return s.empty() ? "(none)" : s;
+  if (edges_only)
+    for (const auto& [name, edges] : m.edge_sets) s += (s.empty() ? "" : ", ") + name;
+  else
+    for (const auto& [name, nodes] : m.node_sets) s += (s.empty() ? "" : ", ") + name;
+  return s.empty() ? "(none)" : cut(s, 300);
 }
 
 MeshData mesh_shape(const SceneSpec& spec, const BodySpec& b) {
@@ -325,7 +330,17 @@ BuiltScene build_scene(const SceneSpec& scene) {
   };
   auto missing_set = [&](std::size_t bi, const std::string& set, int line, const char* what) {
     return InputError(where(spec, line) + ": " + what + ": body '" + spec.bodies[bi].name +
-                      "' has no set '" + set + "'; its sets are: " + set_names(meshes[bi]));
+                      "' has no set " + quote_cut(set, 80) +
+                      "; its sets are: " + set_names(meshes[bi]));
+  };
+  // A traction acts on edges: a set of points only (a mesh's physical group of dimension 0 or
+  // 2) has none to load.
+  auto not_edge_set = [&](std::size_t bi, const std::string& set, int line) {
+    return InputError(where(spec, line) + ": traction: set " + quote_cut(set, 80) + " of body '" +
+                      spec.bodies[bi].name +
+                      "' is a point set (nodes, no edges); a traction needs an edge set (a "
+                      "physical group of dimension 1); its edge sets are: " +
+                      set_names(meshes[bi], true));
   };
 
   // Constraints: one entry per (node, component); a later constraint overrides an earlier one.
@@ -378,7 +393,10 @@ BuiltScene build_scene(const SceneSpec& scene) {
                        "' is fixed and never moves, so a load on it does nothing; remove the "
                        "[[traction]] or make the body rigid or deformable");
     const auto it = w.sets.edges.find(t.body + "/" + t.set);
-    if (it == w.sets.edges.end()) throw missing_set(bi, t.set, t.line, "traction");
+    if (it == w.sets.edges.end()) {
+      if (w.sets.nodes.count(t.body + "/" + t.set)) throw not_edge_set(bi, t.set, t.line);
+      throw missing_set(bi, t.set, t.line, "traction");
+    }
     for (const auto& e : it->second) {
       w.tractions.node_a.push_back(e[0]);
       w.tractions.node_b.push_back(e[1]);
