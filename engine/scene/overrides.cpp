@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/presets.hpp"
 #include "engine/scene/units.hpp"
 
@@ -12,10 +13,15 @@ namespace gouge {
 
 void apply_override(toml::table& root, const std::string& text, Context& ctx) {
   auto bad = [&](const std::string& why) -> InputError {
-    return InputError(ctx.file + ": override '" + text + "': " + why);
+    return InputError(ctx.file + ": override " + quote_cut(text) + ": " + why);
   };
   const auto eq = text.find('=');
   if (eq == std::string::npos) throw bad("expected section.key=value");
+  // At most section.NAME.key: names have no '.' (is_name), so a deeper key is a mistake, and
+  // thousands of parts would be thousands of table levels.
+  if (std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(eq), '.') > 2)
+    throw bad("expected section.key=value or section.NAME.key=value (at most 3 parts; names "
+              "have no '.')");
   std::vector<std::string> parts;
   const std::string_view lhs = std::string_view(text).substr(0, eq);
   for (std::size_t b = 0;;) {
@@ -42,9 +48,8 @@ void apply_override(toml::table& root, const std::string& text, Context& ctx) {
   } else if (known) {
     if (parts.size() < 3)
       throw bad("[[" + section + "]] entries are selected by name or 0-based index: " + section +
-                ".NAME." + key + "=VALUE or " + section + ".0." + key + "=VALUE");
-    std::string selector = parts[1];
-    for (std::size_t i = 2; i + 1 < parts.size(); ++i) selector += "." + parts[i];
+                ".NAME." + cut(key, 60) + "=VALUE or " + section + ".0." + cut(key, 60) + "=VALUE");
+    const std::string& selector = parts[1];
     auto* node = root.get(section);
     auto* arr = node ? node->as_array() : nullptr;
     if (node && !arr)
@@ -61,19 +66,20 @@ void apply_override(toml::table& root, const std::string& text, Context& ctx) {
                                [](char c) { return c >= '0' && c <= '9'; })) {
       const std::size_t index = selector.size() < 10 ? std::stoul(selector) : count;
       if (index >= count)
-        throw bad("index " + selector + " is out of range: the scene has " + std::to_string(count) +
+        throw bad("index " + cut(selector, 40) + " is out of range: the scene has " + std::to_string(count) +
                   " [[" + section + "]] entries");
       target = arr->get(index)->as_table();
       if (!target) throw bad("[[" + section + "]] #" + selector + " is not a table");
     }
     if (!target)
-      throw bad("no [[" + section + "]] entry named '" + selector + "'" +
-                (names.empty() ? std::string(" (there are none)") : " (entries: " + names + ")"));
+      throw bad("no [[" + section + "]] entry named " + quote_cut(selector, 80) +
+                (names.empty() ? std::string(" (there are none)") : " (entries: " + cut(names, 300) + ")"));
   } else {
-    throw bad("unknown section '" + section + "'; valid sections: " + valid_sections());
+    throw bad("unknown section " + quote_cut(section, 80) + "; valid sections: " + valid_sections());
   }
 
   const std::string value = trim(std::string_view(text).substr(eq + 1));
+  if (nesting_too_deep("v = " + value)) throw bad("the value is too deeply nested: " + nesting_rule());
   if (auto* old = target->get(key)) ctx.unmark(*old);
   bool parsed = false;
   if (!value.empty()) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/section_readers.hpp"
 #include "engine/scene/units.hpp"
 
@@ -19,7 +20,8 @@ std::string body_ref(const Entry& e, const Key& key, const std::vector<BodySpec>
                    [&](const BodySpec& b) { return b.name == name; })) {
     std::string known;
     for (const BodySpec& b : bodies) known += (known.empty() ? "" : ", ") + b.name;
-    throw InputError(e.where(key) + ": unknown body '" + name + "'; bodies: " + known);
+    throw InputError(e.where(key) + ": unknown body " + quote_cut(name, 80) + "; bodies: " +
+                     cut(known, 300));
   }
   return name;
 }
@@ -55,6 +57,7 @@ BodySpec read_body(Entry& e, const Context& ctx, const std::vector<MaterialSpec>
   b.material = e.required_string(k["material"]);
   require_material(e, k["material"], b.material, materials);
   b.group = e.string(k["group"]).value_or(b.name);
+  if (e.has(k["group"])) check_name(e, k["group"], b.group);
   b.kind = e.choice(k["kind"]).value_or(b.kind);
   e.required(k["shape"]);
   const std::string shape = *e.choice(k["shape"]);
@@ -85,11 +88,10 @@ BodySpec read_body(Entry& e, const Context& ctx, const std::vector<MaterialSpec>
     b.shape = ShapeKind::MeshFile;
     const std::string file = e.required_string(k["file"]);
     const fs::path resolved = (ctx.dir / fs::path(file)).lexically_normal();
-    std::error_code ec;
-    if (!fs::is_regular_file(resolved, ec))
-      throw InputError(
-          e.where(k["file"]) + ": mesh file '" + resolved.string() +
-          "' does not exist (relative paths are taken from the scene file's directory)");
+    // Before reading: a directory, device or pipe (or a link to one) says what it is.
+    if (const auto problem = regular_file_problem(resolved.string()))
+      throw InputError(e.where(k["file"]) + ": mesh file " + quote_cut(resolved.string()) + " " +
+                       *problem + " (relative paths are taken from the scene file's directory)");
     b.file = resolved.string();
     if (const auto* n = e.find(k["scale"])) {
       std::optional<Quantity> q;
@@ -173,8 +175,8 @@ InterfaceSpec read_interface(Entry& e, const std::vector<BodySpec>& bodies,
       for (const BodySpec& b : bodies)
         if (known.find(b.group) == std::string::npos)
           known += (known.empty() ? "" : ", ") + b.group;
-      throw InputError(e.where(k["groups"]) + ": no body is in group '" + g +
-                       "'; groups: " + known);
+      throw InputError(e.where(k["groups"]) + ": no body is in group " + quote_cut(g, 80) +
+                       "; groups: " + cut(known, 300));
     }
   i.group_a = groups[0];
   i.group_b = groups[1];

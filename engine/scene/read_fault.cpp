@@ -71,6 +71,11 @@ void read_fault(const Entry& e, FaultSpec& f) {
   f.plate_material = e.string(k["plate_material"]).value_or(f.plate_material);
   f.bar_material = e.string(k["bar_material"]).value_or(f.bar_material);
   f.foam_material = e.string(k["foam_material"]).value_or(f.foam_material);
+  // Material names (checked against the [[material]]s when the fault is built).
+  check_name(e, k["particle_material"], f.particle_material);
+  check_name(e, k["plate_material"], f.plate_material);
+  check_name(e, k["bar_material"], f.bar_material);
+  check_name(e, k["foam_material"], f.foam_material);
   non_negative(k["bar_friction"], f.bar_friction);
   f.particle_kind = e.choice(k["particle_kind"]).value_or(f.particle_kind);
 }

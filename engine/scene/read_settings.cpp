@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/section_readers.hpp"
 
 namespace gouge {
@@ -120,8 +121,9 @@ void require_material(const Entry& e, const Key& key, const std::string& name,
     return;
   std::string known;
   for (const MaterialSpec& m : materials) known += (known.empty() ? "" : ", ") + m.name;
-  throw InputError(e.where(key) + ": unknown material '" + name + "'; " +
-                   (known.empty() ? "the scene defines no [[material]]" : "materials: " + known));
+  throw InputError(e.where(key) + ": unknown material " + quote_cut(name, 80) + "; " +
+                   (known.empty() ? "the scene defines no [[material]]"
+                                  : "materials: " + cut(known, 300)));
 }
 
 MaterialSpec read_material(Entry& e, std::map<std::string, int>& seen) {

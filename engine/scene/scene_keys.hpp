@@ -93,6 +93,9 @@ struct Section {
 
 namespace keys {
 
+// The range of every name key (scenarios/README.md, "Names"; is_name in toml_entry.hpp).
+inline constexpr std::string_view kNameRange = "unique; a [name](#names)";
+
 inline constexpr std::string_view kPlanes[] = {"strain", "stress"};
 inline constexpr const auto& kBodyKinds = kBodyKindNames;
 inline constexpr std::string_view kShapes[] = {"rectangle", "disk", "mesh"};
@@ -154,7 +157,7 @@ inline constexpr Key kCheckpoint[] = {
 };
 
 inline constexpr Key kMaterial[] = {
-    {"name", type::string, "unique", kRequired, "the name bodies and contact laws use"},
+    {"name", type::string, keys::kNameRange, kRequired, "the name bodies and contact laws use"},
     {"density", type::density, "> 0", kRequired, "mass density"},
     {"young", type::pressure, "> 0", kRequired, "Young's modulus"},
     {"poisson", type::number, "−1 < ν < 0.5", kRequired,
@@ -163,9 +166,9 @@ inline constexpr Key kMaterial[] = {
 };
 
 inline constexpr Key kBody[] = {
-    {"name", type::string, "unique", kRequired, "the body's name"},
+    {"name", type::string, keys::kNameRange, kRequired, "the body's name"},
     {"material", type::string, "", kRequired, "the name of a `[[material]]`"},
-    {"group", type::string, "", "the body name", "the body group (`[[interface]]`)"},
+    {"group", type::string, "a [name](#names)", "the body name", "the body group (`[[interface]]`)"},
     {"kind", type::choice, "", "`\"deformable\"`", "see the body kinds below", kBodyKinds},
     {"shape", type::choice, "", kRequired,
      "which shape keys apply (a key of another shape is an error)", kShapes},
@@ -213,7 +216,7 @@ inline constexpr Key kTraction[] = {
 };
 
 inline constexpr Key kProbe[] = {
-    {"name", type::string, "unique", kRequired, "the probe's name in `/probes/NAME`"},
+    {"name", type::string, keys::kNameRange, kRequired, "the probe's name in `/probes/NAME`"},
     {"body", type::string, "", kRequired, "a `[[body]]` name"},
     {"point", type::lengths, "", kRequired, "`[x, y]`; the nearest node of the body is taken"},
 };
@@ -250,14 +253,14 @@ inline constexpr Key kContactLaw[] = {
 };
 
 inline constexpr Key kInterface[] = {
-    {"name", type::string, "unique", kRequired, "the interface's name in `/interface/NAME`"},
+    {"name", type::string, keys::kNameRange, kRequired, "the interface's name in `/interface/NAME`"},
     {"groups", type::names, "", kRequired,
      "body groups a and b: the contact force on the bodies of group b exerted by those of "
      "group a, summed every step and written to `/interface/NAME/{fx,fy}` (N/m)"},
 };
 
 inline constexpr Key kSensors[] = {
-    {"name", type::string, "unique", kRequired,
+    {"name", type::string, keys::kNameRange, kRequired,
      "the row's name in `/sensors/NAME/{ux,uy,vx,vy}`"},
     {"body", type::string, "", kRequired, "a `[[body]]` name"},
     {"points", type::points, "non-empty", kRequired,
@@ -294,7 +297,7 @@ inline constexpr Key kEffects[] = {
 };
 
 inline constexpr Key kStage[] = {
-    {"name", type::string, "unique", kRequired, "the stage's name (`stage_begin_NAME` in `/meta`)"},
+    {"name", type::string, keys::kNameRange, kRequired, "the stage's name (`stage_begin_NAME` in `/meta`)"},
     {"duration", type::time, "> 0", kRequired, "the stage ends after this long at the latest"},
     {"settle", type::boolean, "", "false",
      "end the stage early when, past `min_duration`, the kinetic energy has fallen below "

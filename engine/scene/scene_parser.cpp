@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/overrides.hpp"
 #include "engine/scene/scene_spec.hpp"
 #include "engine/scene/section_readers.hpp"
@@ -44,7 +45,9 @@ void check_sections(const Context& ctx, const toml::table& root) {
 SceneSpec parse_scene_text(const std::string& text, const std::string& path,
                            const std::vector<std::string>& overrides) {
   const bool from_string = path.size() >= 2 && path.front() == '<' && path.back() == '>';
-  Context ctx{path, from_string ? fs::path() : fs::path(path).parent_path(), {}};
+  // Messages name the file as given, cut (a path of thousands of characters would repeat in
+  // every message).
+  Context ctx{cut(path, 300), from_string ? fs::path() : fs::path(path).parent_path(), {}};
   SceneSpec spec;
   spec.path = path;
   spec.text = text;
@@ -52,13 +55,16 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   spec.name =
       from_string || fs::path(path).stem().empty() ? "scene" : fs::path(path).stem().string();
 
+  // toml++ recurses per level of nesting: a few thousand levels would overflow the stack.
+  if (const std::size_t line = nesting_too_deep(text))
+    throw InputError(ctx.file + ":" + std::to_string(line) + ": too deeply nested: " + nesting_rule());
   toml::table root;
   try {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
+    throw InputError(ctx.file + ":" + std::to_string(e.source().begin.line) + ":" +
                      std::to_string(e.source().begin.column) +
-                     ": TOML syntax error: " + std::string(e.description()));
+                     ": TOML syntax error: " + cut(e.description(), 300));
   }
   for (const std::string& o : overrides) apply_override(root, o, ctx);
   check_sections(ctx, root);
@@ -85,7 +91,7 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
   for (Entry& e : entries(ctx, root, kBodySection))
     spec.bodies.push_back(read_body(e, ctx, spec.materials, body_names));
   if (spec.bodies.empty() && !spec.fault.present)
-    throw InputError(path + ": the scene has no [[body]] (and no [fault]); at least one is required");
+    throw InputError(ctx.file + ": the scene has no [[body]] (and no [fault]); at least one is required");
   std::map<std::string, int> stage_names;
   for (Entry& e : entries(ctx, root, kStageSection))
     spec.stages.push_back(read_stage(e, stage_names));
@@ -93,8 +99,8 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
     if (stage.empty() || stage_names.count(stage)) return;
     std::string known;
     for (const auto& st : spec.stages) known += (known.empty() ? "" : ", ") + st.name;
-    throw InputError(e.where(key) + ": unknown stage '" + stage + "'; " +
-                     (known.empty() ? "the scene has no [[stage]]" : "stages: " + known));
+    throw InputError(e.where(key) + ": unknown stage " + quote_cut(stage) + "; " +
+                     (known.empty() ? "the scene has no [[stage]]" : "stages: " + cut(known, 300)));
   };
   for (const Entry& e : entries(ctx, root, kConstraintSection)) {
     spec.constraints.push_back(read_constraint(e, spec.bodies));
@@ -116,8 +122,8 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
         std::none_of(spec.interfaces.begin(), spec.interfaces.end(),
                      [&](const InterfaceSpec& i) { return i.name == st.interface; }) &&
         !spec.fault.present)
-      throw InputError(path + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
-                       "': unknown interface '" + st.interface + "'");
+      throw InputError(ctx.file + ":" + std::to_string(st.line) + ": [[stage]] '" + st.name +
+                       "': unknown interface " + quote_cut(st.interface));
   std::map<std::string, int> sensor_names;
   for (Entry& e : entries(ctx, root, kSensorsSection))
     spec.sensors.push_back(read_sensors(e, spec.bodies, sensor_names));
@@ -125,18 +131,19 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& path,
 }
 
 SceneSpec parse_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  // Before reading: /dev/zero, a pipe or a directory (or a link to one) is refused unread.
+  if (const auto problem = regular_file_problem(path))
+    throw InputError("scene file " + quote_cut(path) + " " + *problem);
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError("scene file '" + path + "' does not exist");
-  if (fs::is_directory(path, ec)) throw InputError("scene file '" + path + "' is a directory");
   // A scene is a few kB (meshes live in .msh files): refuse to read an enormous file whole.
   constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
   const std::uintmax_t bytes = fs::file_size(path, ec);
   if (!ec && bytes > kMaxSceneBytes)
-    throw InputError("scene file '" + path + "' is " + std::to_string(bytes) +
+    throw InputError("scene file " + quote_cut(path) + " is " + std::to_string(bytes) +
                      " bytes; scene files are limited to " + std::to_string(kMaxSceneBytes) +
                      " bytes (16 MiB)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("scene file '" + path + "' cannot be read");
+  if (!in) throw InputError("scene file " + quote_cut(path) + " cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
   return parse_scene_text(text.str(), path, overrides);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/units.hpp"
 
 namespace gouge {
@@ -52,7 +53,7 @@ std::string trim(std::string_view s) {
 
 std::string Context::at(const toml::node& n) const {
   if (auto it = override_of.find(&n); it != override_of.end())
-    return file + ": override '" + it->second + "'";
+    return file + ": override " + quote_cut(it->second);
   const auto line = n.source().begin.line;
   return line ? file + ":" + std::to_string(line) : file;
 }
@@ -149,7 +150,7 @@ std::string Entry::required_string(const Key& key) const {
 std::optional<std::string> Entry::choice(const Key& key) const {
   auto s = read_string(use(key, Kind::Choice));
   if (s && std::find(key.choices.begin(), key.choices.end(), *s) == key.choices.end())
-    throw InputError(where(key) + ": \"" + *s +
+    throw InputError(where(key) + ": \"" + clipped(*s) +
                      "\" is not allowed; allowed values: " + quoted_list(key.choices));
   return s;
 }
@@ -223,8 +224,169 @@ std::vector<Entry> entries(const Context& ctx, const toml::table& root, const Se
   return out;
 }
 
+bool is_name(std::string_view s) {
+  if (s.empty() || s.size() > kMaxNameLength) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           c == '_' || c == '-';
+  });
+}
+
+void check_name(const Entry& e, const Key& key, std::string_view name) {
+  if (is_name(name)) return;
+  // Control characters (a NUL, a newline) shown as \xNN, so that the message stays one line.
+  std::string shown;
+  for (char c : name.substr(0, 80)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      shown += "\\x";
+      shown += kHex[u >> 4];
+      shown += kHex[u & 15];
+    } else {
+      shown += c;
+    }
+  }
+  if (name.size() > 80) shown += "... (" + std::to_string(name.size()) + " characters)";
+  throw InputError(e.where(key) + ": \"" + shown + "\" is not a valid name: names are " +
+                   std::string(kNameRule) +
+                   " (they become HDF5 group and dataset names such as /probes/NAME)");
+}
+
+std::string nesting_rule() {
+  return "scenes may nest at most " + std::to_string(kMaxNesting) +
+         " levels (each [table] header part, dotted key part, array and inline table is one "
+         "level; a scene needs about 4)";
+}
+
+std::size_t nesting_too_deep(std::string_view t, int max) {
+  // A container open in a value: its closing bracket and its own depth (its elements are one
+  // deeper; an inline table's key of k dotted parts is k deeper).
+  struct Frame {
+    char close;
+    int depth;
+  };
+  std::vector<Frame> stack;
+  enum class Mode { LineStart, Key, Value, After };
+  Mode mode = Mode::LineStart;
+  std::size_t line = 1, i = 0;
+  const std::size_t n = t.size();
+  int table = 0;      // depth of the current [table] (its parts)
+  int parts = 1;      // parts of the key being read
+  int value = 0;      // depth of the value about to be read
+  auto base = [&] { return stack.empty() ? table : stack.back().depth; };
+  // Skips the string that starts at i (any of the four kinds), counting its newlines. A
+  // single-line string ends at a newline too (toml++ stops there with an error).
+  auto skip_string = [&] {
+    const char q = t[i];
+    const bool multi = i + 2 < n && t[i + 1] == q && t[i + 2] == q;
+    i += multi ? 3 : 1;
+    while (i < n) {
+      const char c = t[i];
+      if (c == '\\' && q == '"') {
+        if (i + 1 < n && t[i + 1] == '\n') ++line;
+        i += 2;
+        continue;
+      }
+      if (c == '\n') {
+        if (!multi) return;
+        ++line;
+      }
+      if (c == q) {
+        if (!multi) {
+          ++i;
+          return;
+        }
+        if (i + 2 < n && t[i + 1] == q && t[i + 2] == q) {
+          i += 3;
+          for (int extra = 0; extra < 2 && i < n && t[i] == q; ++extra) ++i;  // """a"""""
+          return;
+        }
+      }
+      ++i;
+    }
+  };
+  while (i < n) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+      if (stack.empty()) mode = Mode::LineStart;
+      continue;
+    }
+    if (c == '#') {
+      while (i < n && t[i] != '\n') ++i;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      skip_string();
+      if (mode == Mode::LineStart) mode = Mode::Key;
+      if (mode == Mode::Value) mode = Mode::After;
+      continue;
+    }
+    if (mode == Mode::LineStart && c == '[') {  // [a.b.c] or [[a.b.c]]
+      ++i;
+      if (i < n && t[i] == '[') ++i;
+      table = 1;
+      while (i < n && t[i] != ']' && t[i] != '\n') {
+        if (t[i] == '"' || t[i] == '\'') {
+          skip_string();
+          continue;
+        }
+        if (t[i] == '.' && ++table > max) return line;
+        ++i;
+      }
+      mode = Mode::After;
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      const int depth = mode == Mode::Value ? value : base() + (mode == Mode::After ? 1 : parts);
+      if (depth + 1 > max) return line;
+      stack.push_back({c == '[' ? ']' : '}', depth});
+      mode = c == '[' ? Mode::Value : Mode::Key;
+      value = depth + 1;
+      parts = 1;
+      ++i;
+      continue;
+    }
+    if (c == ']' || c == '}') {
+      if (!stack.empty()) stack.pop_back();
+      mode = Mode::After;
+      ++i;
+      continue;
+    }
+    if (c == ',' && !stack.empty()) {
+      mode = stack.back().close == ']' ? Mode::Value : Mode::Key;
+      value = stack.back().depth + 1;
+      parts = 1;
+      ++i;
+      continue;
+    }
+    if (mode == Mode::LineStart || mode == Mode::Key) {
+      mode = Mode::Key;
+      if (c == '.' && base() + ++parts > max) return line;
+      if (c == '=') {
+        value = base() + parts;
+        if (value > max) return line;
+        mode = Mode::Value;
+        parts = 1;
+      }
+    } else if (mode == Mode::Value) {
+      mode = Mode::After;  // a number, boolean or date
+    }
+    ++i;
+  }
+  return 0;
+}
+
 std::string entry_name(Entry& e, const Key& name_key, std::map<std::string, int>& seen) {
-  std::string name = e.required_string(name_key);
+  e.required(name_key);
+  std::string name = *e.string(name_key);
+  check_name(e, name_key, name);
   const std::string section(e.section().name);
   if (auto [it, fresh] = seen.emplace(name, e.line()); !fresh)
     throw InputError(e.where(name_key) + ": duplicate " + section + " name '" + name +

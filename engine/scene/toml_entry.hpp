@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -109,7 +110,31 @@ class Entry {
 // The entries of an array-of-tables section, each checked to be a table.
 std::vector<Entry> entries(const Context& ctx, const toml::table& root, const Section& section);
 
-// Reads the required, unique `name` key and relabels the entry with it.
+// Reads the required, unique `name` key, checks it is a name (is_name) and relabels the entry
+// with it.
 std::string entry_name(Entry& e, const Key& name_key, std::map<std::string, int>& seen);
+
+// Names of materials, bodies, groups, probes, sensor rows, interfaces and stages become HDF5
+// group and dataset names (/probes/NAME/x), /meta attribute names and message text: 1 to
+// kMaxNameLength characters, each a letter, digit, '_' or '-' (so no '/', '.', '..', NUL,
+// control character or space can make a nested group or a path).
+inline constexpr std::size_t kMaxNameLength = 64;
+inline constexpr std::string_view kNameRule =
+    "1 to 64 characters, each a letter (A-Z, a-z), digit (0-9), '_' or '-'";
+bool is_name(std::string_view s);
+// Throws unless `name` (the value of `key` in `e`) is a name: "<where>: 'x/y' is not a valid
+// name: names are 1 to 64 characters, ...".
+void check_name(const Entry& e, const Key& key, std::string_view name);
+
+// The deepest nesting a scene may have. Each [table] header part, dotted key part, array and
+// inline table counts one level: `[[sensors]] points = [[0, 1]]` is 4 deep, the deepest any
+// scene of scenarios/ or the tests reaches is 4; toml++ parses nesting recursively and a few
+// thousand levels overflow its stack.
+inline constexpr int kMaxNesting = 32;
+// The line (from 1) at which `text` first nests deeper than `max`, or 0 when it does not: a
+// linear scan before toml++ parses the text that skips comments and every kind of string.
+std::size_t nesting_too_deep(std::string_view text, int max = kMaxNesting);
+// "... nests deeper than 32 levels ..." for messages.
+std::string nesting_rule();
 
 }  // namespace gouge

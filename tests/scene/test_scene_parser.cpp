@@ -349,7 +349,7 @@ point = ["0 mm", "24 mm"]
     } catch (const InputError& x) {
       e = x.what();
     }
-    CHECK(e == "scene file '/nonexistent/dir/scene.toml' does not exist");
+    CHECK(e == "scene file '/nonexistent/dir/scene.toml' does not exist or cannot be reached");
   }
 
   TEST_CASE("error messages name file and line and key and allowed values") {
