@@ -5,15 +5,18 @@
 #include <gmsh.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <exception>
 #include <initializer_list>
 #include <new>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "engine/errors.hpp"
 #include "engine/mesh/mesh.hpp"
+#include "engine/mesh/msh_tags.hpp"
 
 namespace gouge::detail {
 
@@ -108,8 +111,22 @@ inline double bbox_size(const MeshData& m) {
 // Reads the current Gmsh model's 3-node triangles, nodes and physical groups.
 // Nodes not used by a triangle are dropped, the rest numbered in increasing Gmsh node tag.
 // Throws InputError starting with `origin`: no triangles, a non-finite coordinate, a (near)
-// degenerate triangle, or anything else validate_mesh refuses.
-MeshData extract_model(const std::string& origin);
+// degenerate triangle, two overlapping triangles, or anything else validate_mesh refuses.
+// Messages name nodes and elements by the file's tags (`tags`, from the .msh screen).
+MeshData extract_model(const std::string& origin, const FileTags& tags = {});
+
+// The first two triangles of m (indices i < j, in (i, j) order) whose intersection has an area
+// above kOverlapAreaFraction (physics/initial_overlap.hpp) of the smaller one's: duplicated,
+// partly overlapping or nested triangles; triangles that only share an edge or a node, or touch,
+// overlap by zero area. Broad phase: the contact search's grid over the triangles' boxes, so
+// the cost grows linearly with the number of triangles. nullopt if none overlap.
+std::optional<std::array<std::size_t, 2>> overlapping_triangles(const MeshData& m);
+
+// read_msh on the file's bytes (path: the file's name, shown in Gmsh's messages). With
+// keep_session the Gmsh session stays open for the next call (the fuzz target: starting Gmsh
+// costs more than reading a small file; the model is cleared before each read).
+MeshData read_msh_bytes(const std::string& bytes, const std::string& origin,
+                        const std::string& path, bool keep_session = false);
 
 // Meshes the current model's surfaces in 2D with target size `size` and reads the result.
 MeshData generate_and_extract(const std::string& origin, double size);

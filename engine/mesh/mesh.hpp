@@ -45,19 +45,24 @@ MeshData mesh_half_disk(double cx, double cy, double r, double element_size);
 // triangles) are oriented along the triangle that comes first.
 // The file is screened before Gmsh sees it (msh_screen.hpp says what Gmsh 4.8 mishandles):
 // it must start with $MeshFormat (Gmsh runs anything else as a .geo script); counts must fit
-// the file size and agree with the blocks; numbers must be whole tokens; tags must fit an int.
+// the file size and agree with the blocks; numbers must be whole tokens; tags must be unique.
 // Only $MeshFormat, $PhysicalNames, $Entities, $Nodes (MSH 2: also $ParametricNodes) and
 // $Elements are passed on, through a private temporary copy, so that Gmsh neither merges a
 // "<path>.opt" script lying next to the file nor acts on the file's name (".gz": gunzip).
 // Throws InputError naming the file if it is missing, unreadable, malformed or truncated,
 // holds no 3-node triangles, a triangle of (near) zero area (naming its element tag), a
-// non-finite coordinate, or overlapping triangles.
+// non-finite coordinate, or two triangles that overlap (duplicated, partly overlapping, one
+// inside the other, or folded over: a clockwise triangle is turned, then overlaps its
+// neighbour), naming both element tags. Node and element tags may be large and sparse (any
+// size_t in MSH 4); nodes are still numbered in increasing tag, and messages use the file's tags.
 MeshData read_msh(const std::string& path);
 
 // Checks a mesh: coordinate arrays of equal length and finite, triangle indices in range and
 // distinct, every triangle counter-clockwise with area above 1e-12 * (bounding box size)^2,
-// no directed edge used by two triangles (overlapping or duplicated triangles), set indices in
-// range and node sets sorted and unique. Throws InputError starting with `origin`.
+// no directed edge used by two triangles (overlapping or duplicated triangles), no two
+// triangles overlapping by more than a millionth of the smaller one's area (they may share
+// edges and nodes; physics/initial_overlap.hpp), set indices in range and node sets sorted and
+// unique. Throws InputError starting with `origin`.
 void validate_mesh(const MeshData& mesh, const std::string& origin);
 
 // The mesh rotated by `angle` (radians, counter-clockwise) about the origin (0, 0), then

@@ -6,14 +6,51 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/errors.hpp"
 #include "engine/mesh/gmsh_detail.hpp"
+#include "physics/grid_search.hpp"
+#include "physics/initial_overlap.hpp"
 
 namespace gouge {
 using namespace detail;
+
+namespace detail {
+
+std::optional<std::array<std::size_t, 2>> overlapping_triangles(const MeshData& m) {
+  const std::size_t n = m.tri.size();
+  if (n < 2) return std::nullopt;
+  std::vector<std::int32_t> n0(n), n1(n), n2(n), id(n);
+  for (std::size_t t = 0; t < n; ++t) {
+    n0[t] = m.tri[t][0];
+    n1[t] = m.tri[t][1];
+    n2[t] = m.tri[t][2];
+  }
+  // Every triangle its own "body", so that the search pairs any two whose boxes touch.
+  std::iota(id.begin(), id.end(), 0);
+  const SearchInput in{m.x, m.y, n0, n1, n2, id, id, 0.0};
+  SearchScratch scratch;
+  std::vector<CandidatePair> pairs;
+  find_pairs(in, scratch, pairs);
+  const auto tri = [&](std::int32_t t) {
+    contact::Tri out{};
+    for (int k = 0; k < 3; ++k) {
+      const auto i = static_cast<std::size_t>(m.tri[static_cast<std::size_t>(t)][k]);
+      out.p[k] = {m.x[i], m.y[i]};
+    }
+    return out;
+  };
+  for (const auto& [a, b] : pairs)
+    if (significant_overlap(tri(a), tri(b)) > 0)
+      return std::array<std::size_t, 2>{static_cast<std::size_t>(a), static_cast<std::size_t>(b)};
+  return std::nullopt;
+}
+
+}  // namespace detail
 
 void validate_mesh(const MeshData& m, const std::string& origin) {
   const std::size_t n = m.x.size();
@@ -30,7 +67,8 @@ void validate_mesh(const MeshData& m, const std::string& origin) {
   std::vector<std::uint64_t> directed;
   directed.reserve(3 * m.tri.size());
   for (std::size_t t = 0; t < m.tri.size(); ++t) {
-    const auto& [a, b, c] = m.tri[t];
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    const std::int32_t a = m.tri[t][0], b = m.tri[t][1], c = m.tri[t][2];
     const auto bad = [&](const std::string& what) {
       return InputError(origin + ": triangle " + std::to_string(t) + " (nodes " +
                         std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) +
@@ -54,6 +92,10 @@ void validate_mesh(const MeshData& m, const std::string& origin) {
     throw InputError(origin + ": edge " + std::to_string(*dup >> 32) + "->" +
                      std::to_string(*dup & 0xffffffffu) +
                      " belongs to two triangles (overlapping or duplicated triangles)");
+  if (const auto pair = overlapping_triangles(m))
+    throw InputError(origin + ": triangles " + std::to_string((*pair)[0]) + " and " +
+                     std::to_string((*pair)[1]) + " overlap (triangles may share only edges "
+                     "and nodes)");
   for (const auto& [name, edges] : m.edge_sets)
     for (const auto& [a, b] : edges)
       if (!in_range(a) || !in_range(b) || a == b)

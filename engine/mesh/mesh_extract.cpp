@@ -155,7 +155,7 @@ void add_physical_groups(MeshData& m, const TagIndex& used, const EdgeTable& edg
 
 }  // namespace
 
-MeshData extract_model(const std::string& origin) {
+MeshData extract_model(const std::string& origin, const FileTags& tags) {
   std::vector<std::size_t> node_tags;
   std::vector<double> coord, param;
   gmsh::model::mesh::getNodes(node_tags, coord, param, -1, -1, false, false);
@@ -179,7 +179,7 @@ MeshData extract_model(const std::string& origin) {
   for (std::size_t i = 0; i < node_tags.size(); ++i)
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(coord[3 * i + k]))
-        throw InputError(origin + ": node " + std::to_string(node_tags[i]) +
+        throw InputError(origin + ": node " + std::to_string(tags.node_tag(node_tags[i])) +
                          " has a non-finite coordinate");
   std::vector<std::size_t> by_tag(node_tags.size());
   for (std::size_t i = 0; i < by_tag.size(); ++i) by_tag[i] = i;
@@ -199,7 +199,7 @@ MeshData extract_model(const std::string& origin) {
         std::lower_bound(by_tag.begin(), by_tag.end(), tag,
                          [&](std::size_t p, std::size_t t) { return node_tags[p] < t; });
     if (it == by_tag.end() || node_tags[*it] != tag)
-      throw InputError(origin + ": a triangle uses node " + std::to_string(tag) +
+      throw InputError(origin + ": a triangle uses node " + std::to_string(tags.node_tag(tag)) +
                        ", which is not defined");
     m.x[i] = coord[3 * *it];
     m.y[i] = coord[3 * *it + 1];
@@ -216,13 +216,27 @@ MeshData extract_model(const std::string& origin) {
     if (!(std::abs(a2) > 2 * kDegenerateArea * size * size)) {
       std::ostringstream msg;
       msg.precision(6);
-      msg << origin << ": triangle element " << tri_tags[e] << " (nodes " << tri_nodes[3 * e]
-          << ' ' << tri_nodes[3 * e + 1] << ' ' << tri_nodes[3 * e + 2]
-          << ") is degenerate (area " << 0.5 * std::abs(a2) << ")";
+      msg << origin << ": triangle element " << tags.element_tag(tri_tags[e]) << " (nodes "
+          << tags.node_tag(tri_nodes[3 * e]) << ' ' << tags.node_tag(tri_nodes[3 * e + 1]) << ' '
+          << tags.node_tag(tri_nodes[3 * e + 2]) << ") is degenerate (area "
+          << 0.5 * std::abs(a2) << ")";
       throw InputError(msg.str());
     }
-    if (a2 < 0) std::swap(t[1], t[2]);
+    if (a2 < 0) std::swap(t[1], t[2]);  // a clockwise triangle, turned: its overlap is found below
     m.tri[e] = t;
+  }
+  // Triangles keep Gmsh's order, so index e is element tri_tags[e].
+  if (const auto pair = overlapping_triangles(m)) {
+    const auto name = [&](std::size_t e) {
+      return std::to_string(tags.element_tag(tri_tags[e])) + " (nodes " +
+             std::to_string(tags.node_tag(tri_nodes[3 * e])) + " " +
+             std::to_string(tags.node_tag(tri_nodes[3 * e + 1])) + " " +
+             std::to_string(tags.node_tag(tri_nodes[3 * e + 2])) + ")";
+    };
+    throw InputError(origin + ": triangle elements " + name((*pair)[0]) + " and " +
+                     name((*pair)[1]) +
+                     " overlap (duplicated, folded or overlapping triangles; triangles may share "
+                     "only edges and nodes)");
   }
 
   const EdgeTable edges(m.tri);

@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <ios>
+#include <optional>
 #include <iterator>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 
 #include "engine/errors.hpp"
+#include "engine/input_file.hpp"
 #include "engine/mesh/gmsh_detail.hpp"
 #include "engine/mesh/msh_screen.hpp"
 
@@ -60,7 +62,10 @@ std::string read_file_bytes(const std::string& path, const std::string& origin) 
   if (ec && ec != std::errc::no_such_file_or_directory)
     throw InputError(origin + ": cannot access the file: " + ec.message());
   if (!fs::exists(st)) throw InputError(origin + ": file not found");
-  if (fs::is_directory(st)) throw InputError(origin + ": is a directory, not a mesh file");
+  // A directory, device, pipe or socket (or a link to one) is refused unread: /dev/zero would
+  // be read forever.
+  if (const auto problem = regular_file_problem(path))
+    throw InputError(origin + " " + *problem + " (a mesh file is expected)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(origin + ": cannot open the file for reading");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -70,24 +75,34 @@ std::string read_file_bytes(const std::string& path, const std::string& origin) 
 
 }  // namespace
 
-MeshData read_msh(const std::string& path) {
-  const std::string origin = "mesh file '" + path + "'";
+namespace detail {
+
+MeshData read_msh_bytes(const std::string& bytes, const std::string& origin,
+                        const std::string& path, bool keep_session) {
   ensure_gmsh();
   const NumericLocaleC locale;
-  const std::string bytes = read_file_bytes(path, origin);
-  const std::string screened = screen_msh(bytes, origin);
-  const PrivateFile copy(screened, origin);
-  const FinalizeOnExit clear;
+  std::optional<FinalizeOnExit> clear;
+  if (!keep_session) clear.emplace();
+  const ScreenedMsh screened = screen_msh(bytes, origin);
+  const PrivateFile copy(screened.text, origin);
   MeshData m;
   gmsh_call(
       origin,
       [&] {
         gmsh::clear();
         gmsh::merge(copy.path());
-        m = extract_model(origin);
+        m = extract_model(origin, screened.tags);
       },
       copy.path(), path);
   return m;
+}
+
+}  // namespace detail
+
+MeshData read_msh(const std::string& path) {
+  std::string origin = "mesh file ";  // (not "..." + quote_cut(): GCC 12's -Wrestrict misfires)
+  origin += quote_cut(path);
+  return read_msh_bytes(read_file_bytes(path, origin), origin, path);
 }
 
 }  // namespace gouge

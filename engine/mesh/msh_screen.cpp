@@ -17,10 +17,12 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "engine/errors.hpp"
+#include "engine/mesh/msh_tags.hpp"
 
 namespace gouge::detail {
 namespace {
@@ -53,9 +55,9 @@ class MshScreen {
   MshScreen(const std::string& bytes, std::string origin)
       : s_(bytes), origin_(std::move(origin)), limit_(bytes.size()) {}
 
-  std::string run() {
+  ScreenedMsh run() {
     header();
-    std::string kept = s_.substr(0, pos_);
+    std::vector<std::pair<std::size_t, std::size_t>> kept{{0, pos_}};  // byte ranges passed on
     std::vector<std::string> dropped;
     for (;;) {
       skip_space();
@@ -93,21 +95,27 @@ class MshScreen {
         skip_section(name);
         dropped.push_back(name);
       }
-      if (keep) {
-        kept.append(s_, start, pos_ - start);
-        if (kept.back() != '\n') kept += '\n';
-      }
+      if (keep) kept.emplace_back(start, pos_);
     }
     if (!dropped.empty()) {
       std::string list;
       for (const auto& d : dropped) list += " $" + d;
       spdlog::debug("{}: sections not used by gouge, not passed to Gmsh:{}", origin_, list);
     }
-    return kept;
+    ScreenedMsh out;
+    out.tags = patches_.resolve(origin_);
+    out.text.reserve(s_.size());
+    for (const auto& [a, b] : kept) {
+      patches_.apply(s_, a, b, swap_, out.text);
+      if (out.text.back() != '\n') out.text += '\n';
+    }
+    return out;
   }
 
  private:
-  static constexpr std::uint64_t kMaxTag = INT_MAX;
+  using Use = TagPatches::Use;
+  static constexpr std::uint64_t kMaxTag = INT_MAX;        // MSH 2 binary tags are int32
+  static constexpr std::uint64_t kAnyTag = UINT64_MAX;     // ASCII and MSH 4 binary: size_t
 
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(origin_ + ": " + what + " (at byte " + std::to_string(pos_) + ")");
@@ -170,20 +178,34 @@ class MshScreen {
     return v;
   }
 
-  void check_tag(std::uint64_t v, std::uint64_t min, const char* what) const {
-    if (v < min || v > kMaxTag)
+  void check_tag(std::uint64_t v, std::uint64_t min, std::uint64_t max, const char* what) const {
+    if (v < min || v > max)
       fail(std::string(what) + " " + std::to_string(v) + " is outside " + std::to_string(min) +
-           ".." + std::to_string(kMaxTag));
+           ".." + std::to_string(max));
   }
 
-  void tag(std::string_view t, std::uint64_t min, const char* what) const {
+  // An ASCII tag token t (a view into s_), at least min, recorded for renumbering as `use`.
+  void tag(std::string_view t, std::uint64_t min, const char* what, Use use) {
     std::uint64_t v = 0;
     if (!parse_unsigned(t, v))
       fail(std::string("expected ") + what + ", found '" + shown(t) + "'");
-    check_tag(v, min, what);
+    check_tag(v, min, kAnyTag, what);
+    patches_.add(static_cast<std::size_t>(t.data() - s_.data()), t.size(), 0, use, v);
   }
 
-  void tag(std::uint64_t min, const char* what) { tag(token(what), min, what); }
+  void tag(std::uint64_t min, const char* what, Use use) { tag(token(what), min, what, use); }
+
+  // A binary tag of T (uint64 in MSH 4, int32 in MSH 2), in min..max, recorded as `use`.
+  template <class T>
+  void raw_tag(std::uint64_t min, std::uint64_t max, const char* what, Use use) {
+    const std::size_t at = pos_;
+    const T t = raw<T>(what);
+    if constexpr (std::is_signed_v<T>)
+      if (t < 0) fail(std::string(what) + " " + std::to_string(t) + " is negative");
+    const auto v = static_cast<std::uint64_t>(t);
+    check_tag(v, min, max, what);
+    patches_.add(at, sizeof(T), sizeof(T), use, v);
+  }
 
   void reals(std::uint64_t n, const char* what) {
     for (std::uint64_t i = 0; i < n; ++i) {
@@ -383,26 +405,28 @@ class MshScreen {
   }
 
   // Section header of $Nodes or $Elements in MSH 4: number of blocks and total items.
-  std::pair<std::uint64_t, std::uint64_t> section4(const char* what, std::uint64_t item_bytes) {
+  std::pair<std::uint64_t, std::uint64_t> section4(const char* what, std::uint64_t item_bytes,
+                                                   Use min_use, Use max_use) {
     std::uint64_t blocks = 0, total = 0;
     if (binary_) {
       blocks = raw_count("number of blocks", 20);
       total = raw_count(what, item_bytes);
-      raw<std::uint64_t>("minimum tag");
-      raw<std::uint64_t>("maximum tag");
+      raw_tag<std::uint64_t>(0, kAnyTag, "minimum tag", min_use);
+      raw_tag<std::uint64_t>(0, kAnyTag, "maximum tag", max_use);
     } else {
       blocks = count("number of blocks");
       total = count(what);
-      if (version_ >= 4.1) {
-        count("minimum tag");
-        count("maximum tag");
+      if (version_ >= 4.1) {  // any size_t: the tags may be sparse
+        tag(0, "minimum tag", min_use);
+        tag(0, "maximum tag", max_use);
       }
     }
     return {blocks, total};
   }
 
   void nodes4() {
-    const auto [blocks, total] = section4("number of nodes", 32);
+    const auto [blocks, total] =
+        section4("number of nodes", 32, Use::NodeMin, Use::NodeMax);
     std::uint64_t seen = 0;
     for (std::uint64_t i = 0; i < blocks; ++i) {
       const Block4 b = block4("number of nodes in a block", 32);
@@ -414,14 +438,14 @@ class MshScreen {
       if (binary_) {
         if (b.n > left() / (8 * (1 + per))) fail("file ends inside a node block (truncated?)");
         for (std::uint64_t k = 0; k < b.n; ++k)
-          check_tag(raw<std::uint64_t>("node tag"), 1, "node tag");
+          raw_tag<std::uint64_t>(1, kAnyTag, "node tag", Use::Node);
         pos_ += b.n * 8 * per;
       } else if (version_ >= 4.1) {
-        for (std::uint64_t k = 0; k < b.n; ++k) tag(1, "node tag");
+        for (std::uint64_t k = 0; k < b.n; ++k) tag(1, "node tag", Use::Node);
         reals(b.n * per, "node coordinate");
       } else {
         for (std::uint64_t k = 0; k < b.n; ++k) {
-          tag(1, "node tag");
+          tag(1, "node tag", Use::Node);
           reals(per, "node coordinate");
         }
       }
@@ -434,7 +458,7 @@ class MshScreen {
   // Gmsh reads an ASCII MSH 4 element as a tag and then its node tags from the rest of that
   // line, which must hold exactly as many as the element type has.
   void element_line4(int nodes) {
-    tag(1, "element tag");
+    tag(1, "element tag", Use::Element);
     const std::string_view rest = line();
     if (rest.size() > 9000) fail("element line too long");
     std::size_t p = 0;
@@ -445,7 +469,7 @@ class MshScreen {
       const std::size_t start = p;
       while (p < rest.size() && !is_space(rest[p])) ++p;
       if (++found > nodes) break;
-      tag(rest.substr(start, p - start), 1, "element node tag");
+      tag(rest.substr(start, p - start), 1, "element node tag", Use::NodeRef);
     }
     if (found != nodes)
       fail("element line has " + std::string(found > nodes ? "more" : "fewer") + " than " +
@@ -453,7 +477,8 @@ class MshScreen {
   }
 
   void elements4() {
-    const auto [blocks, total] = section4("number of elements", 16);
+    const auto [blocks, total] =
+        section4("number of elements", 16, Use::ElementMin, Use::ElementMax);
     std::uint64_t seen = 0;
     for (std::uint64_t i = 0; i < blocks; ++i) {
       const Block4 b = block4("number of elements in a block", 16);
@@ -465,9 +490,10 @@ class MshScreen {
       if (binary_) {
         const std::uint64_t per = 1 + static_cast<std::uint64_t>(nodes);
         if (b.n > left() / (8 * per)) fail("file ends inside an element block (truncated?)");
-        for (std::uint64_t k = 0; k < b.n * per; ++k)
-          check_tag(raw<std::uint64_t>("element"), 1,
-                    k % per == 0 ? "element tag" : "element node tag");
+        for (std::uint64_t k = 0; k < b.n * per; ++k) {
+          if (k % per == 0) raw_tag<std::uint64_t>(1, kAnyTag, "element tag", Use::Element);
+          else raw_tag<std::uint64_t>(1, kAnyTag, "element node tag", Use::NodeRef);
+        }
       } else {
         for (std::uint64_t k = 0; k < b.n; ++k) element_line4(nodes);
       }
@@ -489,14 +515,14 @@ class MshScreen {
     for (std::uint64_t i = 0; i < n; ++i) {
       std::int64_t dim = 0;
       if (binary_) {
-        check_tag(static_cast<std::uint64_t>(raw_int("node tag")), 0, "node tag");
+        raw_tag<std::int32_t>(0, kMaxTag, "node tag", Use::Node);
         skip_bytes(24, "node coordinates");
         if (parametric) {
           dim = raw_int("node entity dimension");
           skip_bytes(4, "node entity tag");
         }
       } else {
-        tag(0, "node tag");
+        tag(0, "node tag", Use::Node);
         reals(3, "node coordinate");
         if (parametric) {
           dim = integer("node entity dimension");
@@ -529,19 +555,19 @@ class MshScreen {
         if (static_cast<std::uint64_t>(k) > left() / (4 * per))
           fail("file ends inside $Elements (truncated?)");
         for (std::int64_t e = 0; e < k; ++e) {
-          check_tag(static_cast<std::uint64_t>(raw_int("element tag")), 0, "element tag");
+          raw_tag<std::int32_t>(0, kMaxTag, "element tag", Use::Element);
           skip_bytes(4 * static_cast<std::uint64_t>(tags), "element tags");
           for (std::uint64_t j = 0; j < nodes; ++j)
-            check_tag(static_cast<std::uint64_t>(raw_int("element node")), 0, "element node tag");
+            raw_tag<std::int32_t>(0, kMaxTag, "element node tag", Use::NodeRef);
         }
         seen += static_cast<std::uint64_t>(k);
       }
     } else {
       for (std::uint64_t i = 0; i < total; ++i) {
-        tag(0, "element tag");
+        tag(0, "element tag", Use::Element);
         const int nodes = nodes_per_element(integer("element type"));
         integers(count("number of element tags"), "element tag");
-        for (int j = 0; j < nodes; ++j) tag(0, "element node tag");
+        for (int j = 0; j < nodes; ++j) tag(0, "element node tag", Use::NodeRef);
       }
     }
   }
@@ -554,11 +580,12 @@ class MshScreen {
   bool binary_ = false;
   bool swap_ = false;
   std::map<std::int64_t, int> nodes_per_type_;
+  TagPatches patches_;
 };
 
 }  // namespace
 
-std::string screen_msh(const std::string& bytes, const std::string& origin) {
+ScreenedMsh screen_msh(const std::string& bytes, const std::string& origin) {
   return MshScreen(bytes, origin).run();
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 #include <string>
 
+#include "engine/mesh/msh_tags.hpp"
+
 namespace gouge::detail {
 
 // Walks a .msh file's $PhysicalNames, $Entities, $Nodes and $Elements the way Gmsh 4.8's
@@ -14,12 +16,18 @@ namespace gouge::detail {
 // above 3; and, reading with fscanf, splits a malformed token such as "1.5-3" in two, which
 // shifts everything after it (and has crashed it). So: every count must fit the file (ASCII: at
 // most its size in bytes; binary: the bytes left), blocks must add up to the declared totals,
-// every number must be a whole, valid token, tags must lie in 1..2^31-1 (0..2^31-1 in MSH 2),
-// dimensions in 0..3, and every section must be closed. Returns the text of the sections Gmsh
-// is given: $MeshFormat, $PhysicalNames, $Entities, $Nodes, $Elements (and MSH 2's
-// $ParametricNodes).
+// every number must be a whole, valid token, dimensions in 0..3, and every section must be
+// closed. Tags may be any size_t (MSH 4; 1 and up) or any non-negative integer (MSH 2 ASCII;
+// 0..2^31-1 in MSH 2 binary, whose tags are int32), sparse, but unique; every node an element
+// uses must be defined. Gmsh gets them renumbered 1..n in increasing order (msh_tags.hpp).
+// Returns the text of the sections Gmsh is given: $MeshFormat, $PhysicalNames, $Entities,
+// $Nodes, $Elements (and MSH 2's $ParametricNodes), and the file's tags.
 // `bytes` is the whole file. Throws InputError starting with `origin`. Needs a Gmsh session
 // (ensure_gmsh): element types are looked up in Gmsh.
-std::string screen_msh(const std::string& bytes, const std::string& origin);
+struct ScreenedMsh {
+  std::string text;
+  FileTags tags;
+};
+ScreenedMsh screen_msh(const std::string& bytes, const std::string& origin);
 
 }  // namespace gouge::detail

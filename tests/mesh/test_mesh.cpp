@@ -364,7 +364,15 @@ TEST_CASE("read_msh: every file in tests/data/bad_meshes throws InputError quick
   CHECK(msg("05_nan_coordinate.msh").find("non-finite") != std::string::npos);
   CHECK(msg("07_lines_only.msh").find("no triangles") != std::string::npos);
   CHECK(msg("08_degenerate_triangle.msh").find("element 2") != std::string::npos);
-  CHECK(msg("13_duplicate_triangle.msh").find("two triangles") != std::string::npos);
+  CHECK(msg("13_duplicate_triangle.msh").find("elements 1 (nodes 1 2 3) and 2 (nodes 2 3 1) "
+                                             "overlap") != std::string::npos);
+  CHECK(msg("45_overlapping_triangles.msh").find("elements 1 (nodes 1 2 3) and 3") != std::string::npos);
+  CHECK(msg("46_nested_triangle.msh").find("elements 1 (nodes 1 2 3) and 2") != std::string::npos);
+  CHECK(msg("47_folded_triangle.msh").find("elements 1 (nodes 1 2 3) and 2") != std::string::npos);
+  CHECK(msg("48_sparse_duplicate_element_tag.msh").find("element tag 9007199260741011 is defined "
+                                                        "twice") != std::string::npos);
+  CHECK(msg("49_sparse_undefined_node.msh").find("uses node 1099522640154, which no $Nodes") !=
+        std::string::npos);
   // The session still reads good files afterwards.
   CHECK(gouge::read_msh((kMeshDir / "square_v41.msh").string()).tri.size() == 14);
 }
