@@ -12,6 +12,7 @@
 
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
+#include "engine/initial_overlap.hpp"
 #include "engine/run/checkpoint_policy.hpp"
 #include "engine/run/run_clock.hpp"
 #include "engine/run/run_files.hpp"
@@ -30,6 +31,7 @@ Simulation::Simulation(const SceneSpec& spec, const Registry& registry)
   // whether the contact limit counts and whether damping runs.
   const Plan plan = registry.plan(spec, built_);
   choices_ = plan.choices;
+  refuse_initial_overlap(spec, w, plan.facts.contact);  // bodies that start inside each other
   if (!plan.facts.damping) std::fill(w.elements.eta.begin(), w.elements.eta.end(), 0.0);
   choose_time_step(spec, built_, plan.facts.contact);
   systems_ = registry.make(plan, w, spec, built_);

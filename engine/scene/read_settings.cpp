@@ -94,6 +94,7 @@ void read_contact(const Entry& e, ContactSpec& c) {
   c.max_penetration = e.quantity(k["max_penetration"], c.max_penetration);
   e.check(c.max_penetration > 0, k["max_penetration"],
           "must be > 0 (a fraction of the smaller element altitude of a pair, e.g. 0.5)");
+  c.allow_initial_overlap = e.boolean(k["allow_initial_overlap"]).value_or(false);
 }
 
 void read_effects(const Entry& e, EffectsSpec& fx) {

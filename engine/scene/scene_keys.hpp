@@ -240,6 +240,12 @@ inline constexpr Key kContact[] = {
      "of a pair is the largest depth, below the boundary edges of one triangle, of a point of "
      "the other's boundary edges inside it; it is checked every `run.guard_every` steps, and "
      "the run's worst value is logged and stored in `/meta` (`worst_penetration`)"},
+    {"allow_initial_overlap", type::boolean, "", "false",
+     "accept bodies that overlap at the start. Without it, when contact is in, the build exits "
+     "2 naming the first two bodies (and triangles) whose triangles intersect by more than "
+     "1e-6 of the smaller triangle's area (bodies that touch along an edge or at a point "
+     "intersect by zero area and are accepted; two fixed bodies are never checked); with it "
+     "the run starts with the overlap and the contact pushes the bodies apart"},
 };
 
 inline constexpr Key kContactLaw[] = {

@@ -146,6 +146,7 @@ struct ContactSpec {
   // Guard: stop when a pair's penetration exceeds this fraction of the smaller smallest
   // altitude of its two triangles (reference configuration).
   double max_penetration = 0.5;
+  bool allow_initial_overlap = false;           // bodies may start inside each other
   int line = 0;
 };
 
