@@ -104,7 +104,7 @@ set_tests_properties(accuracy_cost_smoke PROPERTIES LABELS "verification;python"
 
 # libFuzzer target for the scene reader (clang only; tools/fuzz/README.md). Built from the
 # reader's own sources, so the fuzz build does not need the rest of the engine.
-option(GOUGE_FUZZ "Build the libFuzzer target gouge_fuzz_scene (needs clang)" OFF)
+option(GOUGE_FUZZ "Build the libFuzzer targets gouge_fuzz_scene and gouge_fuzz_mesh (needs clang)" OFF)
 if(GOUGE_FUZZ)
   add_executable(gouge_fuzz_scene tools/fuzz/fuzz_scene.cpp engine/scene/scene_parser.cpp
                  engine/scene/toml_entry.cpp engine/scene/overrides.cpp
@@ -114,9 +114,38 @@ if(GOUGE_FUZZ)
   target_compile_options(gouge_fuzz_scene PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
   target_link_options(gouge_fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(gouge_fuzz_scene PRIVATE tomlplusplus::tomlplusplus)
+  # libFuzzer writes new inputs into its first corpus directory and crash files into the working
+  # directory: both go to a scratch folder of the build, the seed folders are only read.
+  set(GOUGE_FUZZ_SCENE_CORPUS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scene_corpus)
   add_test(NAME fuzz_scene
-           COMMAND gouge_fuzz_scene -max_total_time=30 -rss_limit_mb=2048 -max_len=65536
+           COMMAND sh -c "mkdir -p '${GOUGE_FUZZ_SCENE_CORPUS}' && exec \"$0\" \"$@\""
+                   $<TARGET_FILE:gouge_fuzz_scene>
+                   -max_total_time=30 -rss_limit_mb=2048 -max_len=65536
+                   -artifact_prefix=${GOUGE_FUZZ_SCENE_CORPUS}/
+                   ${GOUGE_FUZZ_SCENE_CORPUS}
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_scenes
-                   ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/verification)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/verification
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(fuzz_scene PROPERTIES LABELS fuzz)
+  # The .msh reader, Gmsh included (tools/fuzz/fuzz_mesh.cpp): the meshing sources, the grid
+  # search of the overlap check and Gmsh. Its temporary copies go to a scratch TMPDIR.
+  file(GLOB GOUGE_FUZZ_MESH_SOURCES CONFIGURE_DEPENDS engine/mesh/msh_*.cpp
+       engine/mesh/mesh_extract.cpp engine/mesh/mesh_check.cpp engine/mesh/gmsh_session.cpp)
+  add_executable(gouge_fuzz_mesh tools/fuzz/fuzz_mesh.cpp ${GOUGE_FUZZ_MESH_SOURCES}
+                 physics/grid_search.cpp)
+  target_include_directories(gouge_fuzz_mesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(gouge_fuzz_mesh PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
+  target_link_options(gouge_fuzz_mesh PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(gouge_fuzz_mesh PRIVATE gouge_gmsh spdlog::spdlog TBB::tbb)
+  set(GOUGE_FUZZ_MESH_CORPUS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_mesh_corpus)
+  add_test(NAME fuzz_mesh
+           COMMAND sh -c "mkdir -p '${GOUGE_FUZZ_MESH_CORPUS}/tmp' && TMPDIR='${GOUGE_FUZZ_MESH_CORPUS}/tmp' exec \"$0\" \"$@\""
+                   $<TARGET_FILE:gouge_fuzz_mesh>
+                   -max_total_time=30 -rss_limit_mb=2048 -max_len=65536
+                   -artifact_prefix=${GOUGE_FUZZ_MESH_CORPUS}/
+                   ${GOUGE_FUZZ_MESH_CORPUS}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/meshes
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/bad_meshes
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(fuzz_mesh PROPERTIES LABELS fuzz)
 endif()
