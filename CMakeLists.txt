@@ -128,7 +128,8 @@ if(GOUGE_FUZZ)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(fuzz_scene PROPERTIES LABELS fuzz)
   # The .msh reader, Gmsh included (tools/fuzz/fuzz_mesh.cpp): the meshing sources, the grid
-  # search of the overlap check and Gmsh. Its temporary copies go to a scratch TMPDIR.
+  # search of the overlap check and Gmsh. Its temporary copies go to a scratch TMPDIR; no leak
+  # checks (Gmsh leaks on rejected files, and the checks make it 20x slower: tools/fuzz/README.md).
   file(GLOB GOUGE_FUZZ_MESH_SOURCES CONFIGURE_DEPENDS engine/mesh/msh_*.cpp
        engine/mesh/mesh_extract.cpp engine/mesh/mesh_check.cpp engine/mesh/gmsh_session.cpp)
   add_executable(gouge_fuzz_mesh tools/fuzz/fuzz_mesh.cpp ${GOUGE_FUZZ_MESH_SOURCES}
@@ -139,9 +140,9 @@ if(GOUGE_FUZZ)
   target_link_libraries(gouge_fuzz_mesh PRIVATE gouge_gmsh spdlog::spdlog TBB::tbb)
   set(GOUGE_FUZZ_MESH_CORPUS ${CMAKE_CURRENT_BINARY_DIR}/fuzz_mesh_corpus)
   add_test(NAME fuzz_mesh
-           COMMAND sh -c "mkdir -p '${GOUGE_FUZZ_MESH_CORPUS}/tmp' && TMPDIR='${GOUGE_FUZZ_MESH_CORPUS}/tmp' exec \"$0\" \"$@\""
+           COMMAND sh -c "mkdir -p '${GOUGE_FUZZ_MESH_CORPUS}' '${GOUGE_FUZZ_MESH_CORPUS}_tmp' && TMPDIR='${GOUGE_FUZZ_MESH_CORPUS}_tmp' exec \"$0\" \"$@\""
                    $<TARGET_FILE:gouge_fuzz_mesh>
-                   -max_total_time=30 -rss_limit_mb=2048 -max_len=65536
+                   -max_total_time=30 -detect_leaks=0 -rss_limit_mb=2048 -max_len=65536
                    -artifact_prefix=${GOUGE_FUZZ_MESH_CORPUS}/
                    ${GOUGE_FUZZ_MESH_CORPUS}
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/meshes

@@ -139,7 +139,8 @@ TEST_SUITE("checkpoint") {
     const SceneSpec spec = parse_scene_file(
         std::string(GOUGE_SOURCE_DIR) + "/scenarios/verification/discs_impact.toml",
         {"body.left.center=[\"-4.95 mm\", 0]", "body.right.center=[\"4.95 mm\", 0]",
-         "run.end_time=\"8 us\"", "contact.check_every=4", "output.series_every=1"});
+         "run.end_time=\"8 us\"", "contact.check_every=4", "output.series_every=1",
+         "contact.allow_initial_overlap=true"});  // the overlap is the test's loading
     RunOptions opt;
     opt.progress = false;
     const fs::path whole = tmp.path / "whole.h5", split = tmp.path / "split.h5";
