@@ -25,7 +25,12 @@ struct Sandbox {
 
   explicit Sandbox(const std::string& tag) : dir("sbx_" + tag), logs("sbx_log_" + tag) {}
   // A path in single quotes, for a command line.
-  static std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+  // (Built by appending: "'" + std::string&& sets off a false -Wrestrict warning in GCC 12.)
+  static std::string q(const std::filesystem::path& p) {
+    std::string s(1, '\'');
+    s.append(p.string()).push_back('\'');
+    return s;
+  }
   // Writes `text` to `name` in the sandbox; its path.
   std::filesystem::path write(const std::string& name, const std::string& text) const {
     const auto p = dir.path / name;

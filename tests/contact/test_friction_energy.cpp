@@ -134,7 +134,8 @@ element_size = "2 mm"
 
 // Mean tangential displacement of the block over the last 3 ms, over the tangential force.
 double stick_compliance(double h) {
-  const std::string size = "\"" + std::to_string(h * 1e3) + " mm\"";
+  std::string size(1, '"');
+  size.append(std::to_string(h * 1e3)).append(" mm\"");
   auto sim = test::make_sim(kBlockScene, {"body.floor.element_size=" + size, "body.block.element_size=" + size});
   World& w = sim->world();
   const double x0 = test::body_mean(w, "block", w.nodes.position.x);

@@ -259,9 +259,11 @@ TEST_SUITE("effects") {
         "[[sensors]]\nname = \"base\"\nbody = \"base\"\npoints = [[0.025, 0.04]]\n";
     test::TempDir dir("cadence");
     auto run = [&](int every) {
-      auto sim = test::make_sim(scene, {"output.series_every=" + std::to_string(every)});
+      std::string every_key = "output.series_every=";
+      every_key.append(std::to_string(every));
+      auto sim = test::make_sim(scene, {every_key});
       RunOptions opt;
-      opt.output_path = (dir.path / ("k" + std::to_string(every) + ".h5")).string();
+      opt.output_path = (dir.path / (std::string("k").append(std::to_string(every)) + ".h5")).string();
       opt.progress = false;
       sim->run(opt);
       const auto names = sim->system_names();
