@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Two helpers every reader of user input shares: `cut` shortens a name, value or path echoed in
+// Helpers every reader of user input shares: `num4` formats a derived number, `cut` shortens a name, value or path echoed in
 // a message (a 200,000-character name must not give a 200,000-character message), and
 // `regular_file_problem` says why a path is not a regular file (missing, a directory, a device
 // or pipe, a link to one) before anything reads it, so that /dev/zero is refused unread.
@@ -7,11 +7,19 @@
 #include <sys/stat.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <string_view>
 
 namespace gouge {
+
+// A derived number for a message, to 4 significant digits: "1.235e-07".
+inline std::string num4(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
 
 // `text` cut to `max` characters: the head, then "... (N characters)" when cut.
 inline std::string cut(std::string_view text, std::size_t max = 200) {

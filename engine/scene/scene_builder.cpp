@@ -18,6 +18,7 @@
 #include "engine/mesh/mesh.hpp"
 #include "engine/mesh/mesh_mirror.hpp"
 #include "engine/mesh/mesh_order.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/value_ranges.hpp"
 #include "physics/rigid_state.hpp"
 #include "physics/sensor_location.hpp"
@@ -27,13 +28,6 @@
 namespace gouge {
 
 namespace {
-
-// A derived number for a message, to 4 significant digits.
-std::string num4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 std::string where(const SceneSpec& spec, int line) {
   return line > 0 ? spec.path + ":" + std::to_string(line) : spec.path;

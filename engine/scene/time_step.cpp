@@ -12,22 +12,12 @@
 
 #include "engine/errors.hpp"
 #include "engine/scene/scene_builder.hpp"
+#include "engine/input_file.hpp"
 #include "engine/scene/value_ranges.hpp"
 #include "physics/stable_step.hpp"
 #include "physics/world_queries.hpp"
 
 namespace gouge {
-
-namespace {
-
-// A derived number for a message, to 4 significant digits.
-std::string num4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-}  // namespace
 
 DtBudget compute_dt_budget(const World& w, bool contact, bool friction) {
   DtBudget b;

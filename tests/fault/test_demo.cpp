@@ -17,13 +17,15 @@ using gouge::test::read_all;
 TEST_SUITE("fault") {
   TEST_CASE("demo: consolidation ends by its criterion and shearing keeps mu finite and positive") {
     gouge::test::TempDir tmp("demo_run");
-    auto sim = gouge::test::load_sim("demo.toml", {"run.end_time=\"22 ms\""});
+    auto sim = gouge::test::load_sim("demo.toml", {"run.end_time=\"27 ms\""});
     gouge::RunOptions opt;
     opt.output_path = (tmp.path / "demo.h5").string();
     opt.progress = false;
     const gouge::RunSummary s = sim->run(opt);
     // Consolidation ends when the gouge carries P and the kinetic energy has settled, before
-    // its 15 ms cap (measured: 9.3 ms).
+    // its 15 ms cap (measured: 14.2 ms with the tangential spring per unit contact length of
+    // docs/physics.md section 2.8; 9.3 ms with the per-edge spring before it). The run goes on
+    // to 27 ms so that more than 50 series samples lie 9 ms or more into shearing.
     REQUIRE(s.stage_begin.size() == 2);
     const double ts = s.stage_begin[1];
     MESSAGE("shearing began at " << ts * 1e3 << " ms");
