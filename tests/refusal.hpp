@@ -6,7 +6,10 @@
 #pragma once
 #include <doctest/doctest.h>
 
+#include <sys/wait.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -37,11 +40,19 @@ struct Sandbox {
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-  // `gouge ARGS` with stdout and stderr apart; the exit code.
+  // At most this long for one gouge call in a sandbox: a refusal takes seconds, so a hang (the
+  // class of bug several refusals fix) fails the test with exit 124 instead of stalling CTest.
+  static constexpr int kTimeoutSeconds = 300;
+  // `gouge ARGS` with stdout and stderr apart, under coreutils' timeout; the exit code (124
+  // when it timed out).
   int gouge(const std::string& args, std::string& out, std::string& err) {
     const auto o = logs.path / (std::to_string(++runs) + ".out");
     const auto e = logs.path / (std::to_string(runs) + ".err");
-    const int rc = run_gouge(args, o, e);
+    const std::string cmd = "timeout -k 5 " + std::to_string(kTimeoutSeconds) + " " +
+                            std::string(GOUGE_BINARY) + " " + args + " > " + q(o) + " 2> " + q(e);
+    const int status = std::system(cmd.c_str());
+    const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (rc == 124) MESSAGE("gouge did not finish within " << kTimeoutSeconds << " s: " << args.substr(0, 200));
     out = slurp(o);
     err = slurp(e);
     return rc;
