@@ -102,4 +102,17 @@ inline int run_gouge(const std::string& args, const std::filesystem::path& out,
   return run_gouge_redirected(args, "> '" + out.string() + "' 2> '" + err.string() + "'");
 }
 
+// A gouge process started with sh -c 'exec gouge ARGS > LOG 2>&1' (so that signals reach gouge
+// itself), not waited for; its pid.
+inline pid_t spawn_gouge(const std::string& args, const std::filesystem::path& log) {
+  const std::string cmd =
+      "exec " + std::string(GOUGE_BINARY) + " " + args + " > '" + log.string() + "' 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 }  // namespace gouge::test

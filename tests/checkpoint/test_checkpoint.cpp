@@ -33,17 +33,7 @@ const std::string kStagedSets =
     "--set stage.load.snapshot_every=5000 --set stage.push.snapshot_every=2000 "
     "--set run.progress_interval=0.05";
 
-// A gouge process started with sh -c 'exec gouge ARGS > LOG 2>&1', so signals reach gouge.
-pid_t spawn_gouge(const std::string& args, const fs::path& log) {
-  const std::string cmd =
-      "exec " + std::string(GOUGE_BINARY) + " " + args + " > '" + log.string() + "' 2>&1";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
+using gouge::test::spawn_gouge;
 
 // Exit code of the process, or -N if signal N ended it.
 int wait_exit(pid_t pid) {

@@ -43,18 +43,6 @@ const std::string kFaultMaterials =
     "[[material]]\nname = \"foam\"\ndensity = 1150\nyoung = \"1 MPa\"\npoisson = 0.4\n"
     "[contact]\npenalty = \"4 GPa\"\nfriction = 0.15\n";
 
-// Starts `gouge ARGS` (stdout and stderr to `log`); its pid.
-pid_t spawn(const std::string& args, const fs::path& log) {
-  const std::string cmd =
-      "exec " + std::string(GOUGE_BINARY) + " " + args + " > '" + log.string() + "' 2>&1";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
-
 // The exit code, or -N when signal N ended the process, waiting at most `seconds` (then the
 // process is killed: -1000).
 int wait_exit(pid_t pid, double seconds) {
@@ -187,7 +175,7 @@ TEST_SUITE("bad_input") {
       const auto p = s.write("big.toml", rectangles(1, 1, 1, 0.00124));
       const gouge::test::Listing before = gouge::test::listing(s.dir.path);
       const fs::path log = s.logs.path / "run.log";
-      const pid_t pid = spawn("run " + s.q(p) + " -o " + s.q(s.dir.path / "big.h5"), log);
+      const pid_t pid = gouge::test::spawn_gouge("run " + s.q(p) + " -o " + s.q(s.dir.path / "big.h5"), log);
       // Once gouge (not the shell before its exec) catches the signal, it is reading or
       // building the scene; a little later it is meshing.
       REQUIRE(wait_until([&] { return catches(pid, sig); }, 30));
