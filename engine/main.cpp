@@ -111,6 +111,10 @@ std::string numerics_text(const NumericsSpec& n) {
     o << "; the scene's own values kept: ";
     for (std::size_t i = 0; i < n.kept.size(); ++i) o << (i ? ", " : "") << n.kept[i];
   }
+  if (p.cost_ratio == 0 && p.name != "reference") {
+    o << "\n  not measured on the reduced fault model yet (tools/accuracy_cost --study fault --presets)\n";
+    return o.str();
+  }
   o << "\n  measured on the reduced fault model (demo.toml as of commit 9445e7d, 26 ms, docs/accuracy-cost.md): wall time "
     << p.cost_ratio << " x \"standard\" (element-steps " << p.work_ratio
     << " x); ";

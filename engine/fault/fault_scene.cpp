@@ -190,8 +190,9 @@ FaultSummary expand_fault(SceneSpec& spec) {
   spec.bodies.push_back(generated("foam_right", "foam", f.foam_material, foam_r, teeth_x1 + gap, gap, 0, f.line));
 
   // One template mesh per diameter, placed by translation and a seeded random rotation.
-  auto small = std::make_shared<MeshData>(mesh_disk(0, 0, 0.5 * ps.diameter_small, f.particle_element));
-  auto large = std::make_shared<MeshData>(mesh_disk(0, 0, 0.5 * ps.diameter_large, f.particle_element));
+  const auto disk = f.particle_fan ? mesh_disk_fan : mesh_disk;
+  auto small = std::make_shared<MeshData>(disk(0, 0, 0.5 * ps.diameter_small, f.particle_element));
+  auto large = std::make_shared<MeshData>(disk(0, 0, 0.5 * ps.diameter_large, f.particle_element));
   for (std::size_t i = 0; i < pack.x.size(); ++i) {
     const bool is_large = pack.radius[i] > 0.5 * (0.5 * ps.diameter_small + 0.5 * ps.diameter_large);
     sum.large_particles += is_large;

@@ -36,6 +36,13 @@ MeshData mesh_rectangle(double x0, double y0, double w, double h, double element
 // (cx + r, cy); the interior is meshed at element_size.
 MeshData mesh_disk(double cx, double cy, double r, double element_size);
 
+// The same disk as a fan: the same boundary polygon, one node at the centre and one triangle
+// per boundary edge (disk_boundary_edges(r, element_size) triangles, no other interior node).
+// A boundary node carries 2/3 of a triangle of area about r^2 sin(2 pi / n) / 2 and its
+// boundary triangles are as tall as the disk's radius allows, which raises its contact limit
+// (docs/physics.md 4.7) for the price of a coarser particle. Sets: "boundary".
+MeshData mesh_disk_fan(double cx, double cy, double r, double element_size);
+
 // The right half (x >= cx) of that disk, its straight side on x = cx (for mirrored meshes):
 // the arc cut into half_disk_arc_edges(r, element_size) equal edges from (cx, cy - r) to
 // (cx, cy + r), each half of the straight side into max(1, round(r / element_size)).

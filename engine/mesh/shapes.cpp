@@ -200,6 +200,31 @@ MeshData mesh_disk(double cx, double cy, double r, double element_size) {
   return best;
 }
 
+MeshData mesh_disk_fan(double cx, double cy, double r, double element_size) {
+  const std::string origin = checked_disk("mesh_disk_fan", cx, cy, r, element_size, 1.0);
+  const int n = disk_boundary_edges(r, element_size);
+  MeshData m;
+  m.x.reserve(n + 1);
+  m.y.reserve(n + 1);
+  for (int k = 0; k < n; ++k) {
+    const auto [x, y] = circle_point(cx, cy, r, k, n);
+    m.x.push_back(x);
+    m.y.push_back(y);
+  }
+  m.x.push_back(cx);
+  m.y.push_back(cy);
+  auto& edges = m.edge_sets["boundary"];
+  auto& nodes = m.node_sets["boundary"];
+  for (std::int32_t k = 0; k < n; ++k) {
+    const std::int32_t next = (k + 1) % n;
+    m.tri.push_back({k, next, n});  // counter-clockwise: the centre lies left of k -> next
+    edges.push_back({k, next});
+    nodes.push_back(k);
+  }
+  validate_mesh(m, origin);
+  return m;
+}
+
 MeshData mesh_half_disk(double cx, double cy, double r, double element_size) {
   const std::string origin = checked_disk("mesh_half_disk", cx, cy, r, element_size, 0.5);
   const int n = half_disk_arc_edges(r, element_size);

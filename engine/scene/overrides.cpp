@@ -106,7 +106,7 @@ void apply_numerics_preset(const Entry& e, toml::table& root, Context& ctx, Nume
   const NumericsPreset& p = *find_numerics_preset(*name);
   // `unless`: a key whose presence makes the knob moot (an explicit run.dt: the scene chose
   // its step).
-  auto fill = [&](const Section& section, const Key& key, double value, const std::string& shown,
+  auto fill = [&](const Section& section, const Key& key, const auto& value, const std::string& shown,
                   const Key* unless = nullptr) {
     auto* node = root.get(section.name);
     auto* t = node ? node->as_table() : nullptr;
@@ -121,12 +121,23 @@ void apply_numerics_preset(const Entry& e, toml::table& root, Context& ctx, Nume
     out.set.push_back(full + " = " + shown);
   };
   if (!root.contains(kRunSection.name)) root.insert(kRunSection.name, toml::table{});
-  fill(kRunSection, kRunSection["dt_safety"], p.dt_safety, format_number(p.dt_safety),
-       &kRunSection["dt"]);
-  fill(kFaultSection, kFaultSection["particle_element"], p.particle_element,
-       format_number(p.particle_element * 1e3) + " mm");
-  fill(kFaultSection, kFaultSection["plate_element_teeth"], p.plate_element_teeth,
-       format_number(p.plate_element_teeth * 1e3) + " mm");
+  const Key& dt = kRunSection["dt"];
+  if (p.dt_safety > 0)
+    fill(kRunSection, kRunSection["dt_safety"], p.dt_safety, format_number(p.dt_safety), &dt);
+  // The flag first: once the preset's dt is in, it would count as the scene's own.
+  if (p.allow_unstable_dt) fill(kRunSection, kRunSection["allow_unstable_dt"], true, "true", &dt);
+  if (p.dt > 0) fill(kRunSection, dt, p.dt, format_number(p.dt) + " s");
+  if (p.particle_element > 0)
+    fill(kFaultSection, kFaultSection["particle_element"], p.particle_element,
+         format_number(p.particle_element * 1e3) + " mm");
+  if (p.plate_element_teeth > 0)
+    fill(kFaultSection, kFaultSection["plate_element_teeth"], p.plate_element_teeth,
+         format_number(p.plate_element_teeth * 1e3) + " mm");
+  if (!p.particle_mesh.empty()) {
+    std::string shown = "\"";
+    shown.append(p.particle_mesh).push_back('"');
+    fill(kFaultSection, kFaultSection["particle_mesh"], std::string(p.particle_mesh), shown);
+  }
 }
 
 }  // namespace gouge

@@ -128,6 +128,11 @@ BodySpec read_body(Entry& e, const Context& ctx, const std::vector<MaterialSpec>
     }
   }
   b.symmetric = e.boolean(k["symmetric"]).value_or(false);
+  if (b.shape == ShapeKind::Disk) {
+    b.fan = e.choice(k["disk_mesh"]).value_or("free") == "fan";
+    e.check(!(b.fan && b.symmetric), k["disk_mesh"],
+            "\"fan\" cannot be mirrored: use symmetric = false or disk_mesh = \"free\"");
+  }
   b.velocity = e.pair(k["velocity"]).value_or(b.velocity);
   b.angular_velocity = e.quantity(k["angular_velocity"], 0.0);
   return b;

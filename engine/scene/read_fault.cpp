@@ -97,6 +97,7 @@ void read_fault(const Entry& e, FaultSpec& f) {
   non_negative(k["bar_friction"], f.bar_friction);
   f.particle_kind = e.choice(k["particle_kind"]).value_or(f.particle_kind);
   f.packing = e.choice(k["packing"]).value_or(f.packing);
+  f.particle_fan = e.choice(k["particle_mesh"]).value_or("free") == "fan";
 }
 
 StageSpec read_stage(Entry& e, std::map<std::string, int>& seen) {

@@ -79,6 +79,7 @@ MeshData mesh_shape(const SceneSpec& spec, const BodySpec& b) {
           mesh_rectangle(cx, b.origin[1], 0.5 * b.size[0], b.size[1], b.element_size), cx);
     }
     case ShapeKind::Disk:
+      if (b.fan) return mesh_disk_fan(b.center[0], b.center[1], b.radius, b.element_size);
       if (!b.symmetric) return mesh_disk(b.center[0], b.center[1], b.radius, b.element_size);
       return mirror_about_vertical(
           mesh_half_disk(b.center[0], b.center[1], b.radius, b.element_size), b.center[0]);

@@ -102,6 +102,7 @@ inline constexpr const auto& kBodyKinds = kBodyKindNames;
 inline constexpr std::string_view kShapes[] = {"rectangle", "disk", "mesh"};
 inline constexpr std::string_view kParticleKinds[] = {"deformable", "rigid"};
 inline constexpr std::string_view kPackings[] = {"deposit", "random"};
+inline constexpr std::string_view kDiskMeshes[] = {"free", "fan"};
 inline constexpr std::string_view kSwitches[] = {"auto", "on", "off"};
 inline constexpr auto kPresets = [] {
   std::array<std::string_view, kNumericsPresets.size()> out{};
@@ -210,6 +211,12 @@ inline constexpr Key kBody[] = {
      "mesh the right half and mirror it about the vertical centre line, so a symmetric scene "
      "stays symmetric to round-off",
      {}, "rectangle disk"},
+    {"disk_mesh", type::choice, "", "`\"free\"`",
+     "`\"free\"`: the boundary polygon meshed inside at `element_size` by Gmsh; `\"fan\"`: one "
+     "node at the centre and one triangle per boundary edge (a coarse particle whose boundary "
+     "nodes carry most of the mass: a higher contact limit, docs/physics.md 4.7); not with "
+     "`symmetric`",
+     kDiskMeshes, "disk"},
     {"file", type::string, "", kRequired,
      "a Gmsh `.msh` file, relative to the scene file's directory; it must exist", {}, "mesh"},
     {"scale", type::scale, "1e-12 ≤ x ≤ 1e12; coordinates within 1e6 m", "1",
@@ -377,6 +384,10 @@ inline constexpr Key kFault[] = {
      "0.8, near the consolidated density), the upper plate just above them; `\"random\"`: "
      "random sequential addition in the `gouge_height` region (fraction at most 0.5, the "
      "packing before issue 16)", kPackings},
+    {"particle_mesh", type::choice, "", "`\"free\"`",
+     "the particles' meshes, as `[[body]] disk_mesh`: `\"free\"` (Gmsh, triangles of about "
+     "`particle_element`) or `\"fan\"` (a centre node and one triangle per boundary edge)",
+     kDiskMeshes},
     {"particles", type::integer, "> 0", "2817", "number of particles"},
     {"particle_diameters", type::lengths, "1e-9 m ≤ small ≤ large ≤ 1e6 m", "`[1.2, 1.6]` mm",
      "`[small, large]` particle diameters"},

@@ -81,6 +81,7 @@ struct BodySpec {
   std::array<double, 2> center = {0, 0};   // disk centre, m
   double radius = 0;                       // disk radius, m
   double element_size = 0;                 // target element size, m (shapes)
+  bool fan = false;                        // disk: disk_mesh = "fan" (mesh_disk_fan)
   bool symmetric = false;                  // shapes: mesh mirror-symmetric about the vertical
                                            // line through the centre
   std::string file;                        // .msh path, resolved relative to the scene file
@@ -184,6 +185,7 @@ struct FaultSpec {
   double bar_height = 10e-3, bar_element = 5e-3;       // m
   double gouge_length = 0.500, gouge_height = 25e-3;   // m: packing region (a ceiling for
                                                        // "deposit", filled by "random")
+  bool particle_fan = false;                           // particle_mesh = "fan"
   std::string packing = "deposit";                     // "deposit" or "random" (packing.hpp)
   std::size_t particles = 2817;
   std::array<double, 2> particle_diameters = {1.2e-3, 1.6e-3};  // m

@@ -491,7 +491,28 @@ TEST_SUITE("scene") {
     CHECK(!s.fault.present);
     // No preset: the defaults.
     CHECK(parse_scene_text(kMinimal).run.dt_safety == doctest::Approx(0.5));
-    CHECK(error_of(kMinimal, {"numerics.preset=fine"}).find("allowed values: \"draft\", \"standard\", \"reference\"") !=
-          std::string::npos);
+    CHECK(error_of(kMinimal, {"numerics.preset=fine"})
+              .find("allowed values: \"draft\", \"standard\", \"reference\", \"paper\"") != std::string::npos);
+  }
+
+  TEST_CASE("the paper preset sets the paper's step with the fan particles and 0.8 mm teeth") {
+    const std::string fault = "[fault]\nparticles = 10\n";
+    SceneSpec s = parse_scene_text(kMinimal + fault, "scene.toml", {"numerics.preset=paper"});
+    CHECK(s.run.dt == doctest::Approx(1e-7).epsilon(1e-15));
+    CHECK(s.run.allow_unstable_dt);
+    CHECK(s.fault.particle_fan);
+    CHECK(s.fault.plate_element_teeth == doctest::Approx(0.8e-3));
+    CHECK(s.fault.particle_element == doctest::Approx(0.3e-3));  // left at its default
+    CHECK(s.numerics.set == std::vector<std::string>{"run.allow_unstable_dt = true", "run.dt = 1e-07 s",
+                                                     "fault.plate_element_teeth = 0.8 mm",
+                                                     "fault.particle_mesh = \"fan\""});
+    // A scene's own step wins, and then the flag is not raised either.
+    s = parse_scene_text(kMinimal + fault, "scene.toml", {"numerics.preset=paper", "run.dt=2e-8"});
+    CHECK(s.run.dt == doctest::Approx(2e-8));
+    CHECK(!s.run.allow_unstable_dt);
+    CHECK(s.numerics.kept == std::vector<std::string>{"run.allow_unstable_dt", "run.dt"});
+    // Without a preset the particles are the free meshes.
+    CHECK(!parse_scene_text(kMinimal + fault).fault.particle_fan);
+    CHECK(parse_scene_text(kMinimal + fault, "scene.toml", {"fault.particle_mesh=\"fan\""}).fault.particle_fan);
   }
 }

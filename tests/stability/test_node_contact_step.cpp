@@ -54,6 +54,11 @@ TEST_SUITE("stability") {
         // only after 8,800 and 8,550 steps (marginal), at 4.5 x after 5,700 (12 %); at 6 x a
         // guard stops it sooner. This curved contact is 3-4 x below its instability.
         {"stability/particle_stack.toml", {}, 1.75, 4.5, false},
+        // The same stack of fan particles (a centre node and 13 triangles, the paper preset's):
+        // stable at 1.5 x (balance 2e-3; at 1.25 x, the paper's step against the fault's own
+        // 1.22 x, 2.5e-3), 2 x reaches 2 %, at 2.5 x the balance passes 5 % after 3,350 steps.
+        {"stability/particle_stack.toml", {"body.lower.disk_mesh=\"fan\"", "body.upper.disk_mesh=\"fan\""},
+         1.5, 2.5, false},
     };
     for (const auto& c : cases) {
       CAPTURE(std::string(c.scene));
@@ -63,12 +68,12 @@ TEST_SUITE("stability") {
       const double limit = b.limit;
       std::string failure;
       const double below = run_at(c, c.stable, limit, failure);
-      MESSAGE(c.scene << " at " << c.stable << " x the limit " << limit
+      MESSAGE(std::string(c.scene) << " at " << c.stable << " x the limit " << limit
                       << " s: worst balance error " << below << " " << failure);
       CHECK(failure.empty());
       CHECK(below < 0.01);
       run_at(c, c.unstable, limit, failure);
-      MESSAGE(c.scene << " at " << c.unstable << " x: " << failure);
+      MESSAGE(std::string(c.scene) << " at " << c.unstable << " x: " << failure);
       CHECK(failure.find("step ") == 0);
       CHECK(c.unstable > 1.0);  // the limit is below the instability
       if (c.face) CHECK(c.unstable <= 1.5);

@@ -513,7 +513,7 @@ def command_text(cmd):
 
 # ---------------------------------------------------------------- driver
 
-PRESETS = ("draft", "standard", "reference")
+PRESETS = ("draft", "standard", "reference", "paper")
 
 
 def write_csv(path, rows):
