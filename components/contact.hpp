@@ -68,6 +68,8 @@ struct ContactState {
   Step detections = 0;
   Step late_detections = 0;          // pairs found already overlapping (a missed contact)
   Step last_detection_step = -1;
+  Step skipped_pairs = 0;            // pair-steps the contact pass skipped as still apart (a
+                                     // diagnostic of this process: not checkpointed)
   double friction_dissipated = 0;    // accumulated frictional work, J/m
   std::vector<std::array<double, 2>> interface_force;  // per interface, this step, N/m
 };

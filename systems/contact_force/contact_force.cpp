@@ -3,13 +3,21 @@
 // triangles are clearly apart (physics/separation.hpp) and that carries no friction state is
 // settled before the kernel's input is loaded: the kernel would give it the zero result (its own
 // box and separating-line tests), so its slots are zeroed and its (zero) sums added, bitwise as
-// the kernel would.
+// the kernel would. Such a pair also gets a distance its nodes may move while it stays clearly
+// apart (apart_budget); until the nodes have moved that far (a bound summed over the steps from
+// the largest node speed) it is skipped without reading its nodes: its slots are still zero and
+// its zero sums are added as before, so the results are bitwise those of testing every pair.
 #include "systems/contact_force/contact_force.hpp"
 
 #include "components/resources.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <tbb/parallel_reduce.h>
+
+#include <cmath>
+#include <limits>
 
 #include "physics/block_reduce.hpp"
 #include "physics/contact_potential.hpp"
@@ -26,8 +34,9 @@ namespace {
 constexpr std::size_t kPairBlock = 256;
 
 // Pair p's triangles are clearly apart (physics/separation.hpp): boxes apart, or a separating
-// line through an edge with a gap the kernel's exact test cannot miss.
-bool clearly_apart(const World& w, std::size_t p) {
+// line through an edge with a gap the kernel's exact test cannot miss. Then `budget` is how far
+// their nodes may move while that stays so.
+bool clearly_apart(const World& w, std::size_t p, double& budget) {
   const auto& el = w.elements;
   const double* x = w.nodes.position.x.data();
   const double* y = w.nodes.position.y.data();
@@ -40,7 +49,9 @@ bool clearly_apart(const World& w, std::size_t p) {
     bx[k] = x[j];
     by[k] = y[j];
   }
-  return contact::clearly_apart(ax, ay, bx, by);
+  if (!contact::clearly_apart(ax, ay, bx, by)) return false;
+  budget = contact::apart_budget(ax, ay, bx, by);
+  return true;
 }
 
 bool no_state(const FrictionState& s) {
@@ -50,23 +61,28 @@ bool no_state(const FrictionState& s) {
 }
 
 template <bool kFriction>
-void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double* sums) {
+void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double travelled,
+               double* expires, double* sums, std::int64_t& skipped) {
   auto& pairs = w.pairs;
   const std::size_t ni = w.interfaces.size();
   contact::PairInput in{};
   in.dt = dt;
+  // A pair that is apart gets the kernel's result, no force and no dissipation (its state stays
+  // zero); the kernel would add its zeros to the block sums, which changes nothing: the sums
+  // start at +0.0 and, rounding to nearest, a sum that is not -0.0 never becomes -0.0, and
+  // s + 0.0 == s bitwise for every other s (NaN and infinities included).
   for (std::size_t p = begin; p < end; ++p) {
-    if (clearly_apart(w, p) && (!kFriction || no_state(pairs.slip[p]))) {
-      // The kernel's result here: no force, no dissipation (its state stays zero).
-      for (int k = 0; k < 6; ++k) pairs.slot_fx[6 * p + k] = pairs.slot_fy[6 * p + k] = 0.0;
-      if constexpr (kFriction) sums[0] += 0.0;
-      const auto f = pairs.interface[p];
-      if (f >= 0 && ni > 0) {
-        sums[1 + 2 * f] += 0.0;
-        sums[2 + 2 * f] += 0.0;
-      }
+    if (travelled < expires[p]) {  // still apart: its slots hold the zeros written below
+      ++skipped;
       continue;
     }
+    double budget = 0.0;
+    if (clearly_apart(w, p, budget) && (!kFriction || no_state(pairs.slip[p]))) {
+      for (int k = 0; k < 6; ++k) pairs.slot_fx[6 * p + k] = pairs.slot_fy[6 * p + k] = 0.0;
+      expires[p] = budget > 0.0 ? travelled + budget : -1.0;
+      continue;
+    }
+    expires[p] = -1.0;
     load_pair(w, p, in);
     contact::PairResult r;
     if constexpr (kFriction) {
@@ -110,7 +126,37 @@ void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double* 
 
 }  // namespace
 
+// An upper bound on how far any node moved in the last step (x_n - x_{n-1}): dt times the
+// largest node speed (deformable nodes move by dt v_{n-1/2}) or a rigid body's |v| + |omega| r,
+// each with a relative and an absolute allowance for rounding (an ulp of 1e6 m, the largest
+// coordinate a scene may have, is 1.2e-10 m: far below any budget that matters).
+double ContactForce::step_travel(double dt) const {
+  const auto& v = world_.nodes.velocity;
+  const std::size_t n = v.size();
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const double v2 = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, blocks), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& r, double top) {
+        for (std::size_t b = r.begin(); b < r.end(); ++b)
+          for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
+            top = std::max(top, v.x[i] * v.x[i] + v.y[i] * v.y[i]);
+        return top;
+      },
+      [](double a, double b) { return std::max(a, b); });
+  double speed = std::sqrt(v2);
+  const auto& rb = world_.rigid;
+  for (std::size_t k = 0; k < rb.size(); ++k)
+    speed = std::max(speed, std::hypot(rb.vx[k], rb.vy[k]) + std::fabs(rb.omega[k]) * rigid_reach_[k]);
+  return dt * speed * (1.0 + 1e-9) + 4.0 * std::numeric_limits<double>::epsilon() * 1e6;
+}
+
 ContactForce::ContactForce(World& world, bool friction) : world_(world), friction_(friction) {
+  const auto& rb = world_.rigid;
+  const auto& pos = world_.nodes.position;
+  rigid_reach_.assign(rb.size(), 0.0);
+  for (std::size_t k = 0; k < rb.size(); ++k)
+    for (auto i = static_cast<std::size_t>(rb.node_begin[k]); i < static_cast<std::size_t>(rb.node_end[k]); ++i)
+      rigid_reach_[k] = std::max(rigid_reach_[k], std::hypot(pos.x[i] - rb.cx[k], pos.y[i] - rb.cy[k]));
   world_.nodes.channel(ForceChannel::Contact).resize(world_.nodes.size());
   // Pairs join contact-capable triangles only (ContactSearch's candidates), so only their nodes
   // ever have slots: the gather visits those, the other nodes' contact force stays zero.
@@ -127,6 +173,7 @@ Access ContactForce::access() const {
              res::element_boundary, res::contact_laws};
   a.writes = {res::node_force_contact, res::contact_slots, res::contact_totals};
   if (friction_) a.writes.push_back(res::contact_slip);
+  if (!rigid_reach_.empty()) a.reads.push_back(res::rigid_state);  // how far rigid nodes move
   return a;
 }
 
@@ -136,12 +183,25 @@ void ContactForce::run(const StepContext& ctx) {
   const std::size_t blocks = (np + kPairBlock - 1) / kPairBlock;
   const std::size_t width = 1 + 2 * w.interfaces.size();
   block_sums_.assign(blocks * width, 0.0);
+  block_skipped_.assign(blocks, 0);
+  const bool reset = w.contact.detections != detections_seen_ || expires_.size() != np;
+  if (reset) {
+    // A new list of pairs (or the first step): every pair is tested.
+    expires_.assign(np, -1.0);
+    travelled_ = 0.0;
+    detections_seen_ = w.contact.detections;
+  } else {
+    travelled_ += step_travel(ctx.dt);
+  }
+  const double travelled = travelled_;
+  double* expires = expires_.data();
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
     const std::size_t begin = b * kPairBlock, end = std::min(np, begin + kPairBlock);
     double* sums = block_sums_.data() + b * width;
-    if (friction_) pair_pass<true>(w, begin, end, ctx.dt, sums);
-    else pair_pass<false>(w, begin, end, ctx.dt, sums);
+    if (friction_) pair_pass<true>(w, begin, end, ctx.dt, travelled, expires, sums, block_skipped_[b]);
+    else pair_pass<false>(w, begin, end, ctx.dt, travelled, expires, sums, block_skipped_[b]);
   });
+  for (const auto s : block_skipped_) w.contact.skipped_pairs += s;
   for (auto& f : w.contact.interface_force) f = {0.0, 0.0};
   for (std::size_t b = 0; b < blocks; ++b) {
     const double* sums = block_sums_.data() + b * width;
@@ -152,11 +212,40 @@ void ContactForce::run(const StepContext& ctx) {
     }
   }
   auto& f = w.nodes.channel(ForceChannel::Contact);
+  // The nodes to gather: after a new list of pairs every contact-capable node (the next step
+  // zeroes the ones no pair touches then); otherwise the nodes of the
+  // pairs that went to the kernel this step (expires -1), while the ones of the last step that
+  // are not among them get +0.0, which is what their slots, all +0.0, would sum to.
+  const std::vector<std::int32_t>* gather = &nodes_;
+  if (reset || full_gather_) {
+    full_gather_ = false;
+    live_before_ = nodes_;
+  } else {
+    mark_.resize(w.nodes.size(), 0);
+    live_.clear();
+    const auto& el = w.elements;
+    for (std::size_t p = 0; p < np; ++p) {
+      if (!(expires[p] < 0.0)) continue;
+      for (const auto e : {w.pairs.a[p], w.pairs.b[p]})
+        for (int k = 0; k < 3; ++k) {
+          const auto i = el.node[k][static_cast<std::size_t>(e)];
+          if (!mark_[static_cast<std::size_t>(i)]) {
+            mark_[static_cast<std::size_t>(i)] = 1;
+            live_.push_back(i);
+          }
+        }
+    }
+    for (const auto i : live_before_)
+      if (!mark_[static_cast<std::size_t>(i)]) f.x[static_cast<std::size_t>(i)] = f.y[static_cast<std::size_t>(i)] = 0.0;
+    for (const auto i : live_) mark_[static_cast<std::size_t>(i)] = 0;
+    live_before_ = live_;
+    gather = &live_;
+  }
   const auto& csr = w.pairs.node_slots;
   const double* sx = w.pairs.slot_fx.data();
   const double* sy = w.pairs.slot_fy.data();
-  const std::int32_t* nodes = nodes_.data();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nodes_.size(), kBlock),
+  const std::int32_t* nodes = gather->data();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gather->size(), kBlock),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t k = r.begin(); k < r.end(); ++k) {
                         const auto i = static_cast<std::size_t>(nodes[k]);

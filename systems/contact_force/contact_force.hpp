@@ -4,6 +4,7 @@
 // node.force_contact (no atomics). Also sums the interface forces and frictional dissipation
 // in fixed block order. A frictionless scene gets the variant without friction work.
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "components/world.hpp"
@@ -22,7 +23,22 @@ class ContactForce final : public System {
   World& world_;
   bool friction_;
   std::vector<double> block_sums_;  // per block: dissipation, then fx, fy per interface
+  std::vector<std::int64_t> block_skipped_;  // per block: pairs skipped this step
   std::vector<std::int32_t> nodes_;  // nodes of contact-capable triangles, ascending
+  // Pairs settled as apart and how far they may move before they are tested again
+  // (physics/separation.hpp, apart_budget): travelled_ bounds the distance any node has moved
+  // since this list of pairs was found; pair p is skipped while travelled_ < expires_[p] (-1:
+  // test it). Derived state, rebuilt at each detection and after a restart.
+  std::vector<double> expires_;
+  double travelled_ = 0;
+  Step detections_seen_ = -1;
+  std::vector<double> rigid_reach_;  // per rigid body: its nodes' largest distance from the centre
+  // Nodes of the pairs tested this step and the last (only they can have a contact force: every
+  // other node's slots are all +0.0, so its gathered force is +0.0), and a mark per node.
+  std::vector<std::int32_t> live_, live_before_;
+  std::vector<char> mark_;
+  bool full_gather_ = true;
+  double step_travel(double dt) const;
 };
 
 

@@ -41,6 +41,34 @@ bool apart(const Tri& a, const Tri& b) {
   return clearly_apart(ax, ay, bx, by);
 }
 
+double budget(const Tri& a, const Tri& b) {
+  double ax[3], ay[3], bx[3], by[3];
+  for (int k = 0; k < 3; ++k) {
+    ax[k] = a.p[k].x;
+    ay[k] = a.p[k].y;
+    bx[k] = b.p[k].x;
+    by[k] = b.p[k].y;
+  }
+  return apart_budget(ax, ay, bx, by);
+}
+
+// The distance between two triangles that do not overlap: the least distance from a corner of
+// one to an edge of the other.
+double distance(const Tri& a, const Tri& b) {
+  auto to_segment = [](P2 p, P2 u, P2 v) {
+    const double ex = v.x - u.x, ey = v.y - u.y;
+    const double t = std::fmax(0.0, std::fmin(1.0, ((p.x - u.x) * ex + (p.y - u.y) * ey) / (ex * ex + ey * ey)));
+    return std::hypot(p.x - u.x - t * ex, p.y - u.y - t * ey);
+  };
+  double d = INFINITY;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j) {
+      d = std::fmin(d, to_segment(a.p[k], b.p[j], b.p[(j + 1) % 3]));
+      d = std::fmin(d, to_segment(b.p[k], a.p[j], a.p[(j + 1) % 3]));
+    }
+  return d;
+}
+
 bool boxes_overlap(const Tri& a, const Tri& b) {
   double lo[2][2], hi[2][2];
   const Tri* t[2] = {&a, &b};
@@ -109,4 +137,62 @@ TEST_SUITE("contact_kernels") {
     CHECK_FALSE(apart(a, Tri{{{x0 + h, 0.0}, {x0 + 2 * h, 0.0}, {x0 + h, h}}}));  // a shared node
     CHECK(apart(a, corner));  // the corner (h, h) lies beyond a's hypotenuse
   }
+
+  TEST_CASE("apart triangles stay clearly apart while every node moves less than their budget") {
+    // Pairs as above; each node then moves by just under the budget, in a random direction or
+    // straight at the other triangle's centroid (the worst case for a separating line), and
+    // the pair must still be clearly apart: the contact pass skips it on that promise.
+    Rng r{11};
+    int budgeted = 0, tight = 0;
+    for (int n = 0; n < 20000; ++n) {
+      const double cx = 0.2 + r.uniform(-1e-3, 1e-3), cy = 0.01 + r.uniform(-1e-3, 1e-3);
+      const double d = r.uniform(0.3e-3, 1.0e-3), th = r.uniform(0.0, 2.0 * std::numbers::pi);
+      const Tri a = random_tri(r, cx, cy, 0.3e-3);
+      const Tri b = random_tri(r, cx + d * std::cos(th), cy + d * std::sin(th), 0.3e-3);
+      const double g = budget(a, b);
+      CHECK(g >= 0.0);
+      if (!apart(a, b)) {
+        CHECK(g == 0.0);  // no promise for a pair that is not clearly apart
+        continue;
+      }
+      if (g == 0.0) continue;
+      ++budgeted;
+      P2 ca{0, 0}, cb{0, 0};
+      for (int k = 0; k < 3; ++k) {
+        ca = {ca.x + a.p[k].x / 3, ca.y + a.p[k].y / 3};
+        cb = {cb.x + b.p[k].x / 3, cb.y + b.p[k].y / 3};
+      }
+      for (int trial = 0; trial < 4; ++trial) {
+        Tri a2 = a, b2 = b;
+        const double step = 0.999 * g;
+        auto push = [&](P2& p, P2 toward) {
+          double ux, uy;
+          if (trial < 2) {
+            ux = toward.x - p.x;
+            uy = toward.y - p.y;
+          } else {
+            const double phi = r.uniform(0.0, 2.0 * std::numbers::pi);
+            ux = std::cos(phi);
+            uy = std::sin(phi);
+          }
+          const double len = std::hypot(ux, uy);
+          p = {p.x + step * ux / len, p.y + step * uy / len};
+        };
+        for (int k = 0; k < 3; ++k) {
+          push(a2.p[k], cb);
+          push(b2.p[k], ca);
+        }
+        CHECK(apart(a2, b2));
+      }
+      // The budget is at most half the distance between the triangles (both moving by that
+      // could make them touch) and above a tenth of it (measured: all 16,366 pairs).
+      const double half = 0.5 * distance(a, b);
+      CHECK(g <= half);
+      tight += g > half / 10 ? 1 : 0;
+    }
+    MESSAGE(budgeted << " pairs with a budget, " << tight << " of them above 1/10 of half their distance");
+    CHECK(budgeted > 4000);
+    CHECK(tight >= budgeted * 99 / 100);
+  }
 }
+

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ContactForce skips a pair settled as apart until its nodes may have moved its budget
+// (systems/contact_force, physics/separation.hpp apart_budget). Checked against the kernel: at
+// every step each pair's slots hold what pair_forces_frictionless gives at the positions of the
+// step's contact pass, exactly zero where the kernel gives zero (a skipped pair that should
+// have touched would show here as zero slots against a non-zero kernel force).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "physics/contact_potential.hpp"
+#include "physics/gather.hpp"
+#include "tests/support.hpp"
+
+using namespace gouge;
+
+namespace {
+
+struct Tally {
+  long pairs = 0, forced = 0, steps = 0;
+};
+
+// Steps the scene and compares every pair's slots with the kernel, for `steps` steps.
+Tally check_against_kernel(Simulation& sim, long steps) {
+  World& w = sim.world();
+  Tally t;
+  for (long n = 0; n < steps; ++n) {
+    // The contact pass of the coming step sees these positions (the search runs first and
+    // moves nothing).
+    const auto x = w.nodes.position.x, y = w.nodes.position.y;
+    sim.step();
+    const auto x1 = w.nodes.position.x, y1 = w.nodes.position.y;
+    w.nodes.position.x = x;
+    w.nodes.position.y = y;
+    for (std::size_t p = 0; p < w.pairs.size(); ++p) {
+      contact::PairInput in{};
+      load_pair(w, p, in);
+      in.dt = w.clock.dt;
+      const contact::PairResult r = contact::pair_forces_frictionless(in);
+      const contact::P2* f[2] = {r.fa, r.fb};
+      bool any = false;
+      for (int k = 0; k < 6; ++k) {
+        const double kx = f[k / 3][k % 3].x, ky = f[k / 3][k % 3].y;
+        const double sx = w.pairs.slot_fx[6 * p + k], sy = w.pairs.slot_fy[6 * p + k];
+        any = any || kx != 0.0 || ky != 0.0;
+        // The same arithmetic in another translation unit may contract into other fused
+        // multiply-adds: equal to about 1e-12 of the force, and zero exactly where it is zero.
+        const double scale = 1e-12 * (std::fabs(kx) + std::fabs(ky)) + 1e-300;
+        if (kx == 0.0) CHECK(sx == 0.0);
+        else CHECK(std::fabs(sx - kx) <= scale);
+        if (ky == 0.0) CHECK(sy == 0.0);
+        else CHECK(std::fabs(sy - ky) <= scale);
+      }
+      t.forced += any ? 1 : 0;
+    }
+    t.pairs += static_cast<long>(w.pairs.size());
+    ++t.steps;
+    w.nodes.position.x = x1;
+    w.nodes.position.y = y1;
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST_SUITE("contact") {
+  TEST_CASE("contact force slots equal the kernel's at every step while apart pairs are skipped") {
+    // The demo's fault, frictionless: a deposited pack settling under its load, about 2,000
+    // candidate pairs of which a few hundred touch.
+    auto sim = test::load_sim("demo.toml", {"contact.friction=0", "contact_law.0.friction=0",
+                                            "contact_law.2.friction=0", "fault.bar_friction=0"});
+    const Tally t = check_against_kernel(*sim, 3000);
+    MESSAGE(t.steps << " steps, " << t.pairs << " pair-steps, " << t.forced << " with a force, "
+                    << sim->world().contact.skipped_pairs << " skipped");
+    CHECK(t.forced > 1000);            // contacts happened
+    CHECK(t.pairs > 10 * t.forced);    // most pairs were apart
+    // and most of those were skipped (measured: 4,633,878 of 5,400,000)
+    CHECK(sim->world().contact.skipped_pairs > t.pairs / 2);
+    CHECK(sim->world().contact.detections >= 1);
+  }
+}
