@@ -60,8 +60,15 @@ bool no_state(const FrictionState& s) {
   return zero;
 }
 
+// How far the nodes of pair p's two bodies may have moved since the list of pairs was found.
+struct Travel {
+  const double* body;
+  const std::array<std::int32_t, 2>* pair_body;
+  double of(std::size_t p) const { return body[pair_body[p][0]] + body[pair_body[p][1]]; }
+};
+
 template <bool kFriction>
-void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double travelled,
+void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, const Travel& travel,
                double* expires, double* sums, std::int64_t& skipped) {
   auto& pairs = w.pairs;
   const std::size_t ni = w.interfaces.size();
@@ -72,6 +79,7 @@ void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double t
   // start at +0.0 and, rounding to nearest, a sum that is not -0.0 never becomes -0.0, and
   // s + 0.0 == s bitwise for every other s (NaN and infinities included).
   for (std::size_t p = begin; p < end; ++p) {
+    const double travelled = travel.of(p);
     if (travelled < expires[p]) {  // still apart: its slots hold the zeros written below
       ++skipped;
       continue;
@@ -126,28 +134,32 @@ void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, double t
 
 }  // namespace
 
-// An upper bound on how far any node moved in the last step (x_n - x_{n-1}): dt times the
-// largest node speed (deformable nodes move by dt v_{n-1/2}) or a rigid body's |v| + |omega| r,
-// each with a relative and an absolute allowance for rounding (an ulp of 1e6 m, the largest
-// coordinate a scene may have, is 1.2e-10 m: far below any budget that matters).
-double ContactForce::step_travel(double dt) const {
+// Adds to each body's travelled_ an upper bound on how far its nodes moved in the last step
+// (x_n - x_{n-1}): dt times its largest node speed (deformable nodes move by dt v_{n-1/2}) or,
+// for a rigid body, dt (|v| + |omega| r), each with a relative and an absolute allowance for
+// rounding (4 ulps of 1e6 m, the largest coordinate a scene may have: 4.7e-10 m, far below any
+// budget that matters). Fixed bodies do not move.
+void ContactForce::add_step_travel(double dt) {
   const auto& v = world_.nodes.velocity;
-  const std::size_t n = v.size();
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  const double v2 = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, blocks), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& r, double top) {
-        for (std::size_t b = r.begin(); b < r.end(); ++b)
-          for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
-            top = std::max(top, v.x[i] * v.x[i] + v.y[i] * v.y[i]);
-        return top;
-      },
-      [](double a, double b) { return std::max(a, b); });
-  double speed = std::sqrt(v2);
+  const auto& bodies = world_.bodies;
   const auto& rb = world_.rigid;
-  for (std::size_t k = 0; k < rb.size(); ++k)
-    speed = std::max(speed, std::hypot(rb.vx[k], rb.vy[k]) + std::fabs(rb.omega[k]) * rigid_reach_[k]);
-  return dt * speed * (1.0 + 1e-9) + 4.0 * std::numeric_limits<double>::epsilon() * 1e6;
+  constexpr double kUlps = 4.0 * std::numeric_limits<double>::epsilon() * 1e6;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bodies.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t b = r.begin(); b < r.end(); ++b) {
+      if (bodies.kind[b] == BodyKind::Fixed) continue;
+      double speed;
+      if (const auto k = rb.of_body.empty() ? -1 : rb.of_body[b]; k >= 0) {
+        const auto q = static_cast<std::size_t>(k);
+        speed = std::hypot(rb.vx[q], rb.vy[q]) + std::fabs(rb.omega[q]) * rigid_reach_[q];
+      } else {
+        double v2 = 0.0;
+        for (auto i = static_cast<std::size_t>(bodies.node_begin[b]); i < static_cast<std::size_t>(bodies.node_end[b]); ++i)
+          v2 = std::max(v2, v.x[i] * v.x[i] + v.y[i] * v.y[i]);
+        speed = std::sqrt(v2);
+      }
+      travelled_[b] += dt * speed * (1.0 + 1e-9) + kUlps;
+    }
+  });
 }
 
 ContactForce::ContactForce(World& world, bool friction) : world_(world), friction_(friction) {
@@ -188,18 +200,22 @@ void ContactForce::run(const StepContext& ctx) {
   if (reset) {
     // A new list of pairs (or the first step): every pair is tested.
     expires_.assign(np, -1.0);
-    travelled_ = 0.0;
+    travelled_.assign(w.bodies.size(), 0.0);
+    pair_body_.resize(np);
+    for (std::size_t p = 0; p < np; ++p)
+      pair_body_[p] = {w.elements.body[static_cast<std::size_t>(w.pairs.a[p])].value,
+                       w.elements.body[static_cast<std::size_t>(w.pairs.b[p])].value};
     detections_seen_ = w.contact.detections;
   } else {
-    travelled_ += step_travel(ctx.dt);
+    add_step_travel(ctx.dt);
   }
-  const double travelled = travelled_;
+  const Travel travel{travelled_.data(), pair_body_.data()};
   double* expires = expires_.data();
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
     const std::size_t begin = b * kPairBlock, end = std::min(np, begin + kPairBlock);
     double* sums = block_sums_.data() + b * width;
-    if (friction_) pair_pass<true>(w, begin, end, ctx.dt, travelled, expires, sums, block_skipped_[b]);
-    else pair_pass<false>(w, begin, end, ctx.dt, travelled, expires, sums, block_skipped_[b]);
+    if (friction_) pair_pass<true>(w, begin, end, ctx.dt, travel, expires, sums, block_skipped_[b]);
+    else pair_pass<false>(w, begin, end, ctx.dt, travel, expires, sums, block_skipped_[b]);
   });
   for (const auto s : block_skipped_) w.contact.skipped_pairs += s;
   for (auto& f : w.contact.interface_force) f = {0.0, 0.0};

@@ -4,6 +4,7 @@
 // node.force_contact (no atomics). Also sums the interface forces and frictional dissipation
 // in fixed block order. A frictionless scene gets the variant without friction work.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -26,11 +27,12 @@ class ContactForce final : public System {
   std::vector<std::int64_t> block_skipped_;  // per block: pairs skipped this step
   std::vector<std::int32_t> nodes_;  // nodes of contact-capable triangles, ascending
   // Pairs settled as apart and how far they may move before they are tested again
-  // (physics/separation.hpp, apart_budget): travelled_ bounds the distance any node has moved
-  // since this list of pairs was found; pair p is skipped while travelled_ < expires_[p] (-1:
-  // test it). Derived state, rebuilt at each detection and after a restart.
-  std::vector<double> expires_;
-  double travelled_ = 0;
+  // (physics/separation.hpp, apart_budget): travelled_[b] bounds the distance any node of body
+  // b has moved since this list of pairs was found; pair p, of bodies pair_body_[p], is skipped
+  // while the sum of its two bodies' travelled_ is below expires_[p] (-1: test it). Derived
+  // state, rebuilt at each detection and after a restart.
+  std::vector<double> expires_, travelled_;
+  std::vector<std::array<std::int32_t, 2>> pair_body_;
   Step detections_seen_ = -1;
   std::vector<double> rigid_reach_;  // per rigid body: its nodes' largest distance from the centre
   // Nodes of the pairs tested this step and the last (only they can have a contact force: every
@@ -38,7 +40,7 @@ class ContactForce final : public System {
   std::vector<std::int32_t> live_, live_before_;
   std::vector<char> mark_;
   bool full_gather_ = true;
-  double step_travel(double dt) const;
+  void add_step_travel(double dt);
 };
 
 

@@ -76,7 +76,7 @@ TEST_SUITE("contact") {
                     << sim->world().contact.skipped_pairs << " skipped");
     CHECK(t.forced > 1000);            // contacts happened
     CHECK(t.pairs > 10 * t.forced);    // most pairs were apart
-    // and most of those were skipped (measured: 4,633,878 of 5,400,000)
+    // and most of those were skipped (measured: 4,624,277 of 5,400,000)
     CHECK(sim->world().contact.skipped_pairs > t.pairs / 2);
     CHECK(sim->world().contact.detections >= 1);
   }
