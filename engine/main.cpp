@@ -111,11 +111,7 @@ std::string numerics_text(const NumericsSpec& n) {
     o << "; the scene's own values kept: ";
     for (std::size_t i = 0; i < n.kept.size(); ++i) o << (i ? ", " : "") << n.kept[i];
   }
-  if (p.cost_ratio == 0 && p.name != "reference") {
-    o << "\n  not measured on the reduced fault model yet (tools/accuracy_cost --study fault --presets)\n";
-    return o.str();
-  }
-  o << "\n  measured on the reduced fault model (demo.toml as of commit 9445e7d, 26 ms, docs/accuracy-cost.md): wall time "
+  o << "\n  measured on the reduced fault model (demo.toml as of commit d4f3ab1, 26 ms, docs/accuracy-cost.md): wall time "
     << p.cost_ratio << " x \"standard\" (element-steps " << p.work_ratio
     << " x); ";
   if (p.name == "reference")
@@ -123,7 +119,7 @@ std::string numerics_text(const NumericsSpec& n) {
   else
     o << "error against the reference preset's run: mean mu " << p.error_mu << ", stick dVs "
       << p.error_dvs_over_v << " V, KS distance of the Vc CCDF " << p.ks_vc
-      << " (chaos alone: 0.048, 0.21 V, 0.55)\n";
+      << " (chaos alone: 0.035, 0.096 V, 0.62)\n";
   return o.str();
 }
 
