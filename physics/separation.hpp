@@ -12,6 +12,16 @@ namespace gouge::contact {
 // this says apart the kernel's own separating-line test (node_bary, exact zero) says so too.
 inline constexpr double kClearGap = 1e-8;
 
+// The smallest and largest projection of a triangle's three nodes onto (nx, ny).
+inline void projections(double nx, double ny, const double* px, const double* py, double& lo, double& hi) {
+  lo = hi = nx * px[0] + ny * py[0];
+  for (int j = 1; j < 3; ++j) {
+    const double s = nx * px[j] + ny * py[j];
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+}
+
 // Triangles (ax, ay) and (bx, by), three nodes each, in either orientation, are separated by a
 // line through an edge of one of them with a gap of more than kClearGap x that edge's length
 // (a separating-axis test on the six edge normals, unnormalised: no square roots). Their
@@ -29,18 +39,9 @@ inline bool clearly_apart(const double* ax, const double* ay, const double* bx, 
       const int k1 = k == 2 ? 0 : k + 1;
       const double nx = py[k1] - py[k], ny = px[k] - px[k1];
       const double gap = kClearGap * (nx * nx + ny * ny);  // kClearGap x |edge| in units of |n|
-      double p0 = nx * px[0] + ny * py[0], p1 = p0;
-      for (int j = 1; j < 3; ++j) {
-        const double s = nx * px[j] + ny * py[j];
-        p0 = std::min(p0, s);
-        p1 = std::max(p1, s);
-      }
-      double q0 = nx * qx[0] + ny * qy[0], q1 = q0;
-      for (int j = 1; j < 3; ++j) {
-        const double s = nx * qx[j] + ny * qy[j];
-        q0 = std::min(q0, s);
-        q1 = std::max(q1, s);
-      }
+      double p0, p1, q0, q1;
+      projections(nx, ny, px, py, p0, p1);
+      projections(nx, ny, qx, qy, q0, q1);
       if (q0 > p1 + gap || p0 > q1 + gap) return true;
     }
     return false;
@@ -75,18 +76,9 @@ inline double apart_budget(const double* ax, const double* ay, const double* bx,
       const int k1 = k == 2 ? 0 : k + 1;
       const double nx = py[k1] - py[k], ny = px[k] - px[k1];
       const double l2 = nx * nx + ny * ny, l = std::sqrt(l2);
-      double p0 = nx * px[0] + ny * py[0], p1 = p0;
-      for (int j = 1; j < 3; ++j) {
-        const double s = nx * px[j] + ny * py[j];
-        p0 = std::min(p0, s);
-        p1 = std::max(p1, s);
-      }
-      double q0 = nx * qx[0] + ny * qy[0], q1 = q0;
-      for (int j = 1; j < 3; ++j) {
-        const double s = nx * qx[j] + ny * qy[j];
-        q0 = std::min(q0, s);
-        q1 = std::max(q1, s);
-      }
+      double p0, p1, q0, q1;
+      projections(nx, ny, px, py, p0, p1);
+      projections(nx, ny, qx, qy, q0, q1);
       const double t = std::max(q0 - p1, p0 - q1) - 2.0 * kClearGap * l2;
       if (t > 0.0) best = std::max(best, std::min(0.1 * l, kShrink * t / (2.4 * l + 2.0 * r)));
     }

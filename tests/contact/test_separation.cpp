@@ -30,7 +30,9 @@ Tri random_tri(Rng& r, double cx, double cy, double size) {
   return t;
 }
 
-bool apart(const Tri& a, const Tri& b) {
+// f(ax, ay, bx, by) on the corner coordinates of a and b.
+template <class F>
+auto on_corners(const Tri& a, const Tri& b, F f) {
   double ax[3], ay[3], bx[3], by[3];
   for (int k = 0; k < 3; ++k) {
     ax[k] = a.p[k].x;
@@ -38,19 +40,12 @@ bool apart(const Tri& a, const Tri& b) {
     bx[k] = b.p[k].x;
     by[k] = b.p[k].y;
   }
-  return clearly_apart(ax, ay, bx, by);
+  return f(ax, ay, bx, by);
 }
 
-double budget(const Tri& a, const Tri& b) {
-  double ax[3], ay[3], bx[3], by[3];
-  for (int k = 0; k < 3; ++k) {
-    ax[k] = a.p[k].x;
-    ay[k] = a.p[k].y;
-    bx[k] = b.p[k].x;
-    by[k] = b.p[k].y;
-  }
-  return apart_budget(ax, ay, bx, by);
-}
+bool apart(const Tri& a, const Tri& b) { return on_corners(a, b, clearly_apart); }
+
+double budget(const Tri& a, const Tri& b) { return on_corners(a, b, apart_budget); }
 
 // The distance between two triangles that do not overlap: the least distance from a corner of
 // one to an edge of the other.
