@@ -30,7 +30,9 @@ class ContactForce final : public System {
   // (physics/separation.hpp, apart_budget): travelled_[b] bounds the distance any node of body
   // b has moved since this list of pairs was found; pair p, of bodies pair_body_[p], is skipped
   // while the sum of its two bodies' travelled_ is below expires_[p] (-1: test it). Derived
-  // state, rebuilt at each detection and after a restart.
+  // state, rebuilt at each detection and after a restart. It assumes node positions change only
+  // through the steps (x_n = x_{n-1} + dt v_{n-1/2}, rigid motion) between two detections: code
+  // that moves nodes otherwise must start a new detection or a new Simulation.
   std::vector<double> expires_, travelled_;
   std::vector<std::array<std::int32_t, 2>> pair_body_;
   Step detections_seen_ = -1;
