@@ -68,8 +68,11 @@ struct ContactState {
   Step detections = 0;
   Step late_detections = 0;          // pairs found already overlapping (a missed contact)
   Step last_detection_step = -1;
-  Step skipped_pairs = 0;            // pair-steps the contact pass skipped as still apart (a
-                                     // diagnostic of this process: not checkpointed)
+  // Diagnostics of this process (not checkpointed): pair-steps the contact pass saw, skipped as
+  // still apart, and sent to the kernel (the rest were settled apart by the separation test).
+  Step pair_steps = 0;
+  Step skipped_pairs = 0;
+  Step kernel_pairs = 0;
   double friction_dissipated = 0;    // accumulated frictional work, J/m
   std::vector<std::array<double, 2>> interface_force;  // per interface, this step, N/m
 };

@@ -492,6 +492,14 @@ int run_main(int argc, char** argv) {
     if (w.contact_laws.materials > 0) {
       spdlog::info("contact: {} detections, worst penetration {:.3g} x element altitude",
                    w.contact.detections, w.guard.worst_penetration);
+      if (w.contact.pair_steps > 0) {
+        const double all = static_cast<double>(w.contact.pair_steps);
+        spdlog::info("contact pass: {:.4g} pair-steps, {:.1f} % skipped as still apart, {:.1f} % "
+                     "settled apart, {:.1f} % to the kernel", all,
+                     100.0 * static_cast<double>(w.contact.skipped_pairs) / all,
+                     100.0 * static_cast<double>(w.contact.pair_steps - w.contact.skipped_pairs - w.contact.kernel_pairs) / all,
+                     100.0 * static_cast<double>(w.contact.kernel_pairs) / all);
+      }
       if (w.contact.late_detections > 0)
         spdlog::warn("{} late detections: contact pairs found already overlapping (missed "
                      "contact); lower dt or raise contact.buffer", w.contact.late_detections);

@@ -346,7 +346,11 @@ inline void contactor_pass(const Tri& c, const double (*wc)[3], P2 ct, std::uint
     const int ka = k, kb = (k + 1) % 3;
     const P2 a = c.p[ka], b = c.p[kb];
     const bool flagged = (mask >> k) & 1u;
-    bool inside = !(a.x == b.x && a.y == b.y);
+    // Both ends outside one side of t: the edge misses t (integrate_segment would find that
+    // after its divisions; this is the same verdict, exactly: see the clip's cases).
+    bool inside = !(a.x == b.x && a.y == b.y) &&
+                  !((wc[ka][0] < 0.0 && wc[kb][0] < 0.0) || (wc[ka][1] < 0.0 && wc[kb][1] < 0.0) ||
+                    (wc[ka][2] < 0.0 && wc[kb][2] < 0.0));
     if (inside) {
       for (int m = 0; m < 3; ++m) {
         e.bary.w0[m] = wc[ka][m];
@@ -536,7 +540,10 @@ inline PairResult pair_forces_impl(const PairInput& in, PairState* state) {
 
 // Normal forces plus Coulomb friction, updating the slip state. With mu <= 0 or kt <= 0 there is
 // no tangential force: the result equals pair_forces_frictionless and the state resets to zero.
-inline PairResult pair_forces(const PairInput& in, PairState& state) {
+// Not inlined either, for the same reason: inlined, its rounding (which products GCC fuses
+// into multiply-adds) could change with any edit of the code around a caller; out of line it
+// is one machine code for every caller (a call costs a few ns of the kernel's few hundred).
+[[gnu::noinline]] inline PairResult pair_forces(const PairInput& in, PairState& state) {
   if (in.mu > 0.0 && in.tangential_stiffness > 0.0)
     return detail::pair_forces_impl<true>(in, &state);
   for (int k = 0; k < 6; ++k) state.slip[k] = state.length[k] = 0.0;

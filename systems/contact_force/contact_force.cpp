@@ -17,7 +17,10 @@
 #include <tbb/parallel_reduce.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "physics/block_reduce.hpp"
 #include "physics/contact_potential.hpp"
@@ -67,9 +70,18 @@ struct Travel {
   double of(std::size_t p) const { return body[pair_body[p][0]] + body[pair_body[p][1]]; }
 };
 
+static_assert(sizeof(contact::PairState) == sizeof(FrictionState) &&
+                  std::is_trivially_copyable_v<contact::PairState> &&
+                  std::is_standard_layout_v<contact::PairState> &&
+                  offsetof(contact::PairState, length) == 6 * sizeof(double) &&
+                  offsetof(contact::PairState, force_a) == 12 * sizeof(double) &&
+                  offsetof(contact::PairState, force_b) == 18 * sizeof(double),
+              "FrictionState (components/contact.hpp) and contact::PairState must share a layout");
+
 template <bool kFriction>
 void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, const Travel& travel,
-               double* expires, double* sums, std::int64_t& skipped) {
+               double* expires, double* sums, std::int64_t* counts,
+               std::vector<std::int32_t>& tested) {
   auto& pairs = w.pairs;
   const std::size_t ni = w.interfaces.size();
   contact::PairInput in{};
@@ -81,38 +93,29 @@ void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, const Tr
   for (std::size_t p = begin; p < end; ++p) {
     const double travelled = travel.of(p);
     if (travelled < expires[p]) {  // still apart: its slots hold the zeros written below
-      ++skipped;
+      ++counts[0];
       continue;
     }
     double budget = 0.0;
-    if (clearly_apart(w, p, budget) && (!kFriction || no_state(pairs.slip[p]))) {
+    // (The state first: a pair that carries one is touching, and the geometric test is dearer.)
+    if ((!kFriction || no_state(pairs.slip[p])) && clearly_apart(w, p, budget)) {
       for (int k = 0; k < 6; ++k) pairs.slot_fx[6 * p + k] = pairs.slot_fy[6 * p + k] = 0.0;
       expires[p] = budget > 0.0 ? travelled + budget : -1.0;
+      if (!(budget > 0.0)) tested.push_back(static_cast<std::int32_t>(p));
       continue;
     }
     expires[p] = -1.0;
+    ++counts[1];
+    tested.push_back(static_cast<std::int32_t>(p));
     load_pair(w, p, in);
     contact::PairResult r;
     if constexpr (kFriction) {
-      // FrictionState: the six slips, the six lengths, the forces on a's and b's nodes.
+      // FrictionState holds the six slips, the six lengths, then the forces on a's and b's nodes
+      // as x, y: PairState's layout, so one copy each way.
       contact::PairState st;
-      const auto& fs = pairs.slip[p];
-      std::copy(fs.begin(), fs.begin() + 6, st.slip);
-      std::copy(fs.begin() + 6, fs.begin() + 12, st.length);
-      for (int k = 0; k < 3; ++k) {
-        st.force_a[k] = {fs[12 + 2 * k], fs[13 + 2 * k]};
-        st.force_b[k] = {fs[18 + 2 * k], fs[19 + 2 * k]};
-      }
+      std::memcpy(&st, pairs.slip[p].data(), sizeof st);
       r = contact::pair_forces(in, st);
-      auto& out = pairs.slip[p];
-      std::copy(st.slip, st.slip + 6, out.begin());
-      std::copy(st.length, st.length + 6, out.begin() + 6);
-      for (int k = 0; k < 3; ++k) {
-        out[12 + 2 * k] = st.force_a[k].x;
-        out[13 + 2 * k] = st.force_a[k].y;
-        out[18 + 2 * k] = st.force_b[k].x;
-        out[19 + 2 * k] = st.force_b[k].y;
-      }
+      std::memcpy(pairs.slip[p].data(), &st, sizeof st);
       sums[0] += r.dissipation;
     } else {
       r = contact::pair_forces_frictionless(in);
@@ -195,7 +198,8 @@ void ContactForce::run(const StepContext& ctx) {
   const std::size_t blocks = (np + kPairBlock - 1) / kPairBlock;
   const std::size_t width = 1 + 2 * w.interfaces.size();
   block_sums_.assign(blocks * width, 0.0);
-  block_skipped_.assign(blocks, 0);
+  block_counts_.assign(2 * blocks, 0);
+  block_live_.resize(blocks);
   const bool reset = w.contact.detections != detections_seen_ || expires_.size() != np;
   if (reset) {
     // A new list of pairs (or the first step): every pair is tested.
@@ -214,10 +218,16 @@ void ContactForce::run(const StepContext& ctx) {
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
     const std::size_t begin = b * kPairBlock, end = std::min(np, begin + kPairBlock);
     double* sums = block_sums_.data() + b * width;
-    if (friction_) pair_pass<true>(w, begin, end, ctx.dt, travel, expires, sums, block_skipped_[b]);
-    else pair_pass<false>(w, begin, end, ctx.dt, travel, expires, sums, block_skipped_[b]);
+    auto& tested = block_live_[b];
+    tested.clear();
+    if (friction_) pair_pass<true>(w, begin, end, ctx.dt, travel, expires, sums, block_counts_.data() + 2 * b, tested);
+    else pair_pass<false>(w, begin, end, ctx.dt, travel, expires, sums, block_counts_.data() + 2 * b, tested);
   });
-  for (const auto s : block_skipped_) w.contact.skipped_pairs += s;
+  w.contact.pair_steps += static_cast<Step>(np);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    w.contact.skipped_pairs += block_counts_[2 * b];
+    w.contact.kernel_pairs += block_counts_[2 * b + 1];
+  }
   for (auto& f : w.contact.interface_force) f = {0.0, 0.0};
   for (std::size_t b = 0; b < blocks; ++b) {
     const double* sums = block_sums_.data() + b * width;
@@ -228,48 +238,63 @@ void ContactForce::run(const StepContext& ctx) {
     }
   }
   auto& f = w.nodes.channel(ForceChannel::Contact);
-  // The nodes to gather: after a new list of pairs every contact-capable node (the next step
-  // zeroes the ones no pair touches then); otherwise the nodes of the
-  // pairs that went to the kernel this step (expires -1), while the ones of the last step that
-  // are not among them get +0.0, which is what their slots, all +0.0, would sum to.
-  const std::vector<std::int32_t>* gather = &nodes_;
-  if (reset || full_gather_) {
+  // The gather. Only the pairs tested this step (block_live_, in pair order) can have a slot
+  // that is not +0.0, and adding +0.0 to a sum begun at +0.0 changes no bit (rounding to
+  // nearest, such a sum is never -0.0): so each of their nodes gets the sum of its slots of
+  // those pairs, in ascending slot order, bitwise the sum over its whole CSR row; every other
+  // node's force is +0.0. The slots are bucketed by node (a counting sort that keeps the slot
+  // order): a fan particle's centre node has a few hundred slots, mostly of pairs apart.
+  if (full_gather_) {  // the first step: the channel may hold a restored or stale force
     full_gather_ = false;
     live_before_ = nodes_;
-  } else {
-    mark_.resize(w.nodes.size(), 0);
-    live_.clear();
-    const auto& el = w.elements;
-    for (std::size_t p = 0; p < np; ++p) {
-      if (!(expires[p] < 0.0)) continue;
-      for (const auto e : {w.pairs.a[p], w.pairs.b[p]})
-        for (int k = 0; k < 3; ++k) {
-          const auto i = el.node[k][static_cast<std::size_t>(e)];
-          if (!mark_[static_cast<std::size_t>(i)]) {
-            mark_[static_cast<std::size_t>(i)] = 1;
-            live_.push_back(i);
-          }
-        }
-    }
-    for (const auto i : live_before_)
-      if (!mark_[static_cast<std::size_t>(i)]) f.x[static_cast<std::size_t>(i)] = f.y[static_cast<std::size_t>(i)] = 0.0;
-    for (const auto i : live_) mark_[static_cast<std::size_t>(i)] = 0;
-    live_before_ = live_;
-    gather = &live_;
   }
-  const auto& csr = w.pairs.node_slots;
+  const auto& el = w.elements;
+  const auto node_of = [&](std::int32_t q, int k) {
+    const auto e = static_cast<std::size_t>(k < 3 ? w.pairs.a[static_cast<std::size_t>(q)] : w.pairs.b[static_cast<std::size_t>(q)]);
+    return static_cast<std::size_t>(el.node[k % 3][e]);
+  };
+  live_index_.resize(w.nodes.size(), 0);
+  live_.clear();
+  live_offset_.assign(1, 0);
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (const auto q : block_live_[b])
+      for (int k = 0; k < 6; ++k) {
+        auto& id = live_index_[node_of(q, k)];
+        if (id == 0) {
+          live_.push_back(static_cast<std::int32_t>(node_of(q, k)));
+          live_offset_.push_back(0);
+          id = static_cast<std::int32_t>(live_.size());
+        }
+        ++live_offset_[static_cast<std::size_t>(id)];
+      }
+  for (std::size_t k = 1; k < live_offset_.size(); ++k) live_offset_[k] += live_offset_[k - 1];
+  live_cursor_.assign(live_offset_.begin(), live_offset_.end() - 1);
+  live_slot_.resize(static_cast<std::size_t>(live_offset_.back()));
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (const auto q : block_live_[b])
+      for (int k = 0; k < 6; ++k) {
+        const auto id = static_cast<std::size_t>(live_index_[node_of(q, k)] - 1);
+        live_slot_[static_cast<std::size_t>(live_cursor_[id]++)] = 6 * q + k;
+      }
+  for (const auto i : live_before_)
+    if (live_index_[static_cast<std::size_t>(i)] == 0) f.x[static_cast<std::size_t>(i)] = f.y[static_cast<std::size_t>(i)] = 0.0;
   const double* sx = w.pairs.slot_fx.data();
   const double* sy = w.pairs.slot_fy.data();
-  const std::int32_t* nodes = gather->data();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gather->size(), kBlock),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, live_.size(), kBlock),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t k = r.begin(); k < r.end(); ++k) {
-                        const auto i = static_cast<std::size_t>(nodes[k]);
-                        const auto [fx, fy] = gather_slots(csr, sx, sy, i);
+                        double fx = 0.0, fy = 0.0;
+                        for (auto q = live_offset_[k]; q < live_offset_[k + 1]; ++q) {
+                          fx += sx[live_slot_[static_cast<std::size_t>(q)]];
+                          fy += sy[live_slot_[static_cast<std::size_t>(q)]];
+                        }
+                        const auto i = static_cast<std::size_t>(live_[k]);
                         f.x[i] = fx;
                         f.y[i] = fy;
                       }
                     });
+  for (const auto i : live_) live_index_[static_cast<std::size_t>(i)] = 0;
+  live_before_.swap(live_);  // live_ is cleared before its next use
 }
 
 }  // namespace gouge

@@ -24,7 +24,7 @@ class ContactForce final : public System {
   World& world_;
   bool friction_;
   std::vector<double> block_sums_;  // per block: dissipation, then fx, fy per interface
-  std::vector<std::int64_t> block_skipped_;  // per block: pairs skipped this step
+  std::vector<std::int64_t> block_counts_;  // per block: pairs skipped, pairs to the kernel this step
   std::vector<std::int32_t> nodes_;  // nodes of contact-capable triangles, ascending
   // Pairs settled as apart and how far they may move before they are tested again
   // (physics/separation.hpp, apart_budget): travelled_[b] bounds the distance any node of body
@@ -38,9 +38,12 @@ class ContactForce final : public System {
   Step detections_seen_ = -1;
   std::vector<double> rigid_reach_;  // per rigid body: its nodes' largest distance from the centre
   // Nodes of the pairs tested this step and the last (only they can have a contact force: every
-  // other node's slots are all +0.0, so its gathered force is +0.0), and a mark per node.
+  // other node's slots are all +0.0, so its gathered force is +0.0); per node 1 + its index in
+  // live_ (0: not live), and this step's live slots bucketed by node (live_offset_ into
+  // live_slot_, in ascending slot order).
   std::vector<std::int32_t> live_, live_before_;
-  std::vector<char> mark_;
+  std::vector<std::vector<std::int32_t>> block_live_;  // per block: its pairs tested this step
+  std::vector<std::int32_t> live_index_, live_offset_, live_cursor_, live_slot_;
   bool full_gather_ = true;
   void add_step_travel(double dt);
 };

@@ -6,7 +6,10 @@
 // have touched would show here as zero slots against a non-zero kernel force).
 #include <doctest/doctest.h>
 
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,7 +22,7 @@ using namespace gouge;
 namespace {
 
 struct Tally {
-  long pairs = 0, forced = 0, steps = 0;
+  long pairs = 0, forced = 0, steps = 0, node_mismatch = 0;
 };
 
 // Steps the scene and compares every pair's slots with the kernel, for `steps` steps.
@@ -55,6 +58,18 @@ Tally check_against_kernel(Simulation& sim, long steps) {
       }
       t.forced += any ? 1 : 0;
     }
+    // The gathered nodal force (only the slots of the pairs tested this step are visited) is
+    // bitwise the sum over the node's whole CSR row of slots, zero for nodes in no pair.
+    const auto& fc = w.nodes.channel(ForceChannel::Contact);
+    const auto& csr = w.pairs.node_slots;
+    for (std::size_t i = 0; i < w.nodes.size(); ++i) {
+      const auto [gx, gy] = i + 1 < csr.offset.size()
+                                ? gather_slots(csr, w.pairs.slot_fx.data(), w.pairs.slot_fy.data(), i)
+                                : std::array<double, 2>{0.0, 0.0};
+      if (std::bit_cast<std::uint64_t>(gx) != std::bit_cast<std::uint64_t>(fc.x[i]) ||
+          std::bit_cast<std::uint64_t>(gy) != std::bit_cast<std::uint64_t>(fc.y[i]))
+        ++t.node_mismatch;
+    }
     t.pairs += static_cast<long>(w.pairs.size());
     ++t.steps;
     w.nodes.position.x = x1;
@@ -79,5 +94,11 @@ TEST_SUITE("contact") {
     // and most of those were skipped (measured: 4,624,277 of 5,400,000)
     CHECK(sim->world().contact.skipped_pairs > t.pairs / 2);
     CHECK(sim->world().contact.detections >= 1);
+    CHECK(t.node_mismatch == 0);
+    // The pass's diagnostics: every pair-step counted, the kernel saw at least the forced ones.
+    const auto& c = sim->world().contact;
+    CHECK(c.pair_steps == t.pairs);
+    CHECK(c.kernel_pairs >= t.forced);
+    CHECK(c.skipped_pairs + c.kernel_pairs <= c.pair_steps);
   }
 }
