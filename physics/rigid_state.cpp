@@ -56,14 +56,12 @@ void rigid_point_velocity(const RigidStore& r, std::size_t k, double px, double 
   vy = r.vy[k] + 0.5 * dt * r.fy[k] / r.mass[k] + om * (px - r.cx[k]);
 }
 
-double rigid_kinetic_energy(const RigidStore& r, double dt) {
-  double ke = 0;
+void add_rigid_kinetic_energy(const RigidStore& r, double dt, ExactSum& ke) {
   for (std::size_t k = 0; k < r.size(); ++k) {
     const double m = r.mass[k], i = r.inertia[k];
-    ke += 0.5 * m * (r.vx[k] * (r.vx[k] + dt * r.fx[k] / m) + r.vy[k] * (r.vy[k] + dt * r.fy[k] / m));
-    ke += 0.5 * i * r.omega[k] * (r.omega[k] + dt * r.torque[k] / i);
+    ke.add(0.5 * m * (r.vx[k] * (r.vx[k] + dt * r.fx[k] / m) + r.vy[k] * (r.vy[k] + dt * r.fy[k] / m)));
+    ke.add(0.5 * i * r.omega[k] * (r.omega[k] + dt * r.torque[k] / i));
   }
-  return ke;
 }
 
 }  // namespace gouge

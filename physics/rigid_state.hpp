@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "components/world.hpp"
+#include "physics/exact_sum.hpp"
 
 namespace gouge {
 
@@ -19,7 +20,7 @@ void rigid_point_velocity(const RigidStore& rigid, std::size_t r, double px, dou
                           double& vx, double& vy);
 
 // Leapfrog kinetic energy 1/2 m v_{n-1/2} . v_{n+1/2} + 1/2 I omega_{n-1/2} omega_{n+1/2} of all
-// rigid bodies at step n (after RigidForce), J/m.
-double rigid_kinetic_energy(const RigidStore& rigid, double dt);
+// rigid bodies at step n (after RigidForce), J/m, added term by term to `ke`.
+void add_rigid_kinetic_energy(const RigidStore& rigid, double dt, ExactSum& ke);
 
 }  // namespace gouge

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Whole-world stress and energy sums (block-ordered, so bitwise the same for any thread count).
+// Whole-world stress and energy sums (exact, so bitwise the same for any thread count or split).
 #include "physics/world_sums.hpp"
 
 #include "physics/block_reduce.hpp"
@@ -31,34 +31,30 @@ double total_strain_energy(const World& w, const std::vector<IndexRange>& given)
   const auto& el = w.elements;
   const auto ranges =
       given.empty() ? std::vector<IndexRange>{{0, static_cast<std::int32_t>(el.size())}} : given;
-  return chunk_sum<1>(chunk_ranges(ranges, kBlock), [&](std::size_t begin, std::size_t end) {
-    double sum = 0.0;
+  return chunk_sum<1>(chunk_ranges(ranges, kBlock), [&](std::size_t begin, std::size_t end, ExactSums<1>& sum) {
     for (std::size_t e = begin; e < end; ++e) {
       const cst::Tri x =
           triangle_at(w.nodes.position, el.node[0][e], el.node[1][e], el.node[2][e]);
       const cst::Inv2 r{el.inv_f0_a[e], el.inv_f0_b[e], el.inv_f0_c[e], el.inv_f0_d[e]};
       const cst::Gradient g = cst::deformation_gradient(x, r);
-      if (g.j > 0.0) sum += el.area0[e] * cst::strain_energy_density(g, el.mu[e], el.lambda[e]);
+      if (g.j > 0.0) sum[0].add(el.area0[e] * cst::strain_energy_density(g, el.mu[e], el.lambda[e]));
     }
-    return std::array<double, 1>{sum};
-  })[0];
+  })[0].value();
 }
 
 double total_contact_energy(const World& w) {
   // The tangential springs exist only where friction runs (effects.friction off keeps no slip
   // state, whatever the laws' coefficients say).
   const bool springs = w.contact.keeps_slip;
-  return block_sum<1>(w.pairs.size(), [&](std::size_t begin, std::size_t end) {
-    double sum = 0.0;
+  return block_sum<1>(w.pairs.size(), [&](std::size_t begin, std::size_t end, ExactSums<1>& sum) {
     contact::PairInput in{};
     for (std::size_t p = begin; p < end; ++p) {
       load_pair(w, p, in);
-      sum += contact::pair_energy(in.a, in.b, in.penalty);
+      sum[0].add(contact::pair_energy(in.a, in.b, in.penalty));
       if (springs && in.mu > 0.0 && in.tangential_stiffness > 0.0)
-        sum += contact::tangential_energy(w.pairs.slip[p].data(), in.tangential_stiffness);
+        sum[0].add(contact::tangential_energy(w.pairs.slip[p].data(), in.tangential_stiffness));
     }
-    return std::array<double, 1>{sum};
-  })[0];
+  })[0].value();
 }
 
 }  // namespace gouge

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// ContactForce: pair pass (kernels, slots, per-block sums), then node gather pass. A pair whose
+// ContactForce: pair pass (kernels, slots, exact per-thread sums), then node gather pass. A pair whose
 // triangles are clearly apart (physics/separation.hpp) and that carries no friction state is
 // settled before the kernel's input is loaded: the kernel would give it the zero result (its own
-// box and separating-line tests), so its slots are zeroed and its (zero) sums added, bitwise as
-// the kernel would. Such a pair also gets a distance its nodes may move while it stays clearly
+// box and separating-line tests), so its slots are zeroed (its zero sums add nothing), bitwise
+// as the kernel would. Such a pair also gets a distance its nodes may move while it stays clearly
 // apart (apart_budget); until the nodes have moved that far (a bound summed over the steps from
 // the largest node speed) it is skipped without reading its nodes: its slots are still zero and
-// its zero sums are added as before, so the results are bitwise those of testing every pair.
+// so the results are bitwise those of testing every pair.
 #include "systems/contact_force/contact_force.hpp"
 
 #include "components/resources.hpp"
@@ -14,6 +14,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_reduce.h>
 
 #include <cmath>
@@ -24,6 +25,7 @@
 
 #include "physics/block_reduce.hpp"
 #include "physics/contact_potential.hpp"
+#include "physics/exact_sum.hpp"
 #include "physics/gather.hpp"
 #include "physics/separation.hpp"
 #include "physics/world_queries.hpp"
@@ -32,8 +34,8 @@ namespace gouge {
 
 namespace {
 
-// Pairs per block: fixed (so the per-block sums, added in block order, never depend on the
-// thread count) and small, since a pair costs far more than a node.
+// Pairs per block: fixed (so the lists of tested pairs, taken in block order, never depend on
+// the thread count) and small, since a pair costs far more than a node.
 constexpr std::size_t kPairBlock = 256;
 
 // Pair p's triangles are clearly apart (physics/separation.hpp): boxes apart, or a separating
@@ -80,16 +82,14 @@ static_assert(sizeof(contact::PairState) == sizeof(FrictionState) &&
 
 template <bool kFriction>
 void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, const Travel& travel,
-               double* expires, double* sums, std::int64_t* counts,
+               double* expires, ExactSum* sums, std::int64_t* counts,
                std::vector<std::int32_t>& tested) {
   auto& pairs = w.pairs;
   const std::size_t ni = w.interfaces.size();
   contact::PairInput in{};
   in.dt = dt;
   // A pair that is apart gets the kernel's result, no force and no dissipation (its state stays
-  // zero); the kernel would add its zeros to the block sums, which changes nothing: the sums
-  // start at +0.0 and, rounding to nearest, a sum that is not -0.0 never becomes -0.0, and
-  // s + 0.0 == s bitwise for every other s (NaN and infinities included).
+  // zero); its zeros would add nothing to the exact sums.
   for (std::size_t p = begin; p < end; ++p) {
     const double travelled = travel.of(p);
     if (travelled < expires[p]) {  // still apart: its slots hold the zeros written below
@@ -116,7 +116,7 @@ void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, const Tr
       std::memcpy(&st, pairs.slip[p].data(), sizeof st);
       r = contact::pair_forces(in, st);
       std::memcpy(pairs.slip[p].data(), &st, sizeof st);
-      sums[0] += r.dissipation;
+      sums[0].add(r.dissipation);
     } else {
       r = contact::pair_forces_frictionless(in);
     }
@@ -129,8 +129,8 @@ void pair_pass(World& w, std::size_t begin, std::size_t end, double dt, const Tr
     const auto f = pairs.interface[p];
     if (f >= 0 && ni > 0) {
       const contact::P2* on = pairs.b_side[p] ? r.fb : r.fa;  // force on the group_b element
-      sums[1 + 2 * f] += on[0].x + on[1].x + on[2].x;
-      sums[2 + 2 * f] += on[0].y + on[1].y + on[2].y;
+      sums[1 + 2 * f].add(on[0].x + on[1].x + on[2].x);
+      sums[2 + 2 * f].add(on[0].y + on[1].y + on[2].y);
     }
   }
 }
@@ -197,7 +197,7 @@ void ContactForce::run(const StepContext& ctx) {
   const std::size_t np = w.pairs.size();
   const std::size_t blocks = (np + kPairBlock - 1) / kPairBlock;
   const std::size_t width = 1 + 2 * w.interfaces.size();
-  block_sums_.assign(blocks * width, 0.0);
+  for (auto& local : thread_sums_) local.assign(width, ExactSum{});
   block_counts_.assign(2 * blocks, 0);
   block_live_.resize(blocks);
   const bool reset = w.contact.detections != detections_seen_ || expires_.size() != np;
@@ -217,7 +217,9 @@ void ContactForce::run(const StepContext& ctx) {
   double* expires = expires_.data();
   tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
     const std::size_t begin = b * kPairBlock, end = std::min(np, begin + kPairBlock);
-    double* sums = block_sums_.data() + b * width;
+    auto& local = thread_sums_.local();  // exact sums: any split of the pairs gives the same
+    if (local.size() != width) local.assign(width, ExactSum{});
+    ExactSum* sums = local.data();
     auto& tested = block_live_[b];
     tested.clear();
     if (friction_) pair_pass<true>(w, begin, end, ctx.dt, travel, expires, sums, block_counts_.data() + 2 * b, tested);
@@ -228,15 +230,12 @@ void ContactForce::run(const StepContext& ctx) {
     w.contact.skipped_pairs += block_counts_[2 * b];
     w.contact.kernel_pairs += block_counts_[2 * b + 1];
   }
-  for (auto& f : w.contact.interface_force) f = {0.0, 0.0};
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const double* sums = block_sums_.data() + b * width;
-    w.contact.friction_dissipated += sums[0];
-    for (std::size_t i = 0; i < w.interfaces.size(); ++i) {
-      w.contact.interface_force[i][0] += sums[1 + 2 * i];
-      w.contact.interface_force[i][1] += sums[2 + 2 * i];
-    }
-  }
+  std::vector<ExactSum> total(width);
+  for (const auto& local : thread_sums_)
+    for (std::size_t k = 0; k < local.size(); ++k) total[k].add(local[k]);
+  w.contact.friction_dissipated += total[0].value();
+  for (std::size_t i = 0; i < w.interfaces.size(); ++i)
+    w.contact.interface_force[i] = {total[1 + 2 * i].value(), total[2 + 2 * i].value()};
   auto& f = w.nodes.channel(ForceChannel::Contact);
   // The gather. Only the pairs tested this step (block_live_, in pair order) can have a slot
   // that is not +0.0, and adding +0.0 to a sum begun at +0.0 changes no bit (rounding to

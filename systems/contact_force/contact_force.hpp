@@ -2,13 +2,16 @@
 // ContactForce: Munjiza's distributed potential contact force with Coulomb friction for every
 // candidate pair (physics/contact_potential.hpp), written to pair-local slots and gathered per node into
 // node.force_contact (no atomics). Also sums the interface forces and frictional dissipation
-// in fixed block order. A frictionless scene gets the variant without friction work.
+// exactly (physics/exact_sum.hpp). A frictionless scene gets the variant without friction work.
 #pragma once
+#include <tbb/enumerable_thread_specific.h>
+
 #include <array>
 #include <cstdint>
 #include <vector>
 
 #include "components/world.hpp"
+#include "physics/exact_sum.hpp"
 #include "systems/system.hpp"
 
 namespace gouge {
@@ -23,7 +26,9 @@ class ContactForce final : public System {
  private:
   World& world_;
   bool friction_;
-  std::vector<double> block_sums_;  // per block: dissipation, then fx, fy per interface
+  // Per thread: the step's dissipation, then fx, fy per interface (exact sums, so bitwise the
+  // same however the pairs are split between threads or processes).
+  tbb::enumerable_thread_specific<std::vector<ExactSum>> thread_sums_;
   std::vector<std::int64_t> block_counts_;  // per block: pairs skipped, pairs to the kernel this step
   std::vector<std::int32_t> nodes_;  // nodes of contact-capable triangles, ascending
   // Pairs settled as apart and how far they may move before they are tested again

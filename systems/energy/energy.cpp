@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Energy: block-ordered sums over nodes and elements on sample steps only.
+// Energy: exact sums (physics/exact_sum.hpp) over nodes and elements on sample steps only.
 #include "systems/energy/energy.hpp"
 
 #include "components/resources.hpp"
@@ -47,8 +47,7 @@ void Energy::run(const StepContext& ctx) {
   const bool has_ext = has_work && ext.allocated();
   // Kinetic energy of the deformable nodes (fixed nodes are at rest, rigid bodies below); work
   // of loads and prescribed motion on every node.
-  const auto sums = chunk_sum<3>(node_chunks_, [&](std::size_t b, std::size_t e) {
-    double ke = 0.0, work = 0.0, fv = 0.0;
+  auto sums = chunk_sum<3>(node_chunks_, [&](std::size_t b, std::size_t e, ExactSums<3>& acc) {
     for (std::size_t i = b; i < e; ++i) {
       double fx = 0.0, fy = 0.0;
       for (const auto* col : cols) {
@@ -60,17 +59,18 @@ void Energy::run(const StepContext& ctx) {
       // oscillation, unlike 1/2 m v_n^2).
       const double vx1 = v.x[i] + dt * fx * im[i];
       const double vy1 = v.y[i] + dt * fy * im[i];
-      ke += 0.5 * m[i] * (v.x[i] * vx1 + v.y[i] * vy1);
-      if (has_work) work += w.nodes.work[i];
-      if (has_ext) fv += ext.x[i] * v.x[i] + ext.y[i] * v.y[i];
+      acc[0].add(0.5 * m[i] * (v.x[i] * vx1 + v.y[i] * vy1));
+      if (has_work) acc[1].add(w.nodes.work[i]);
+      if (has_ext) acc[2].add(ext.x[i] * v.x[i] + ext.y[i] * v.y[i]);
     }
-    return std::array<double, 3>{ke, work, fv};
   });
-  double ke = sums[0] + rigid_kinetic_energy(w.rigid, dt), fv = sums[2];
-  double external_work = sums[1];
+  ExactSum& ke = sums[0];
+  ExactSum& external_work = sums[1];
+  ExactSum& fv = sums[2];
+  add_rigid_kinetic_energy(w.rigid, dt, ke);
   if (has_work && w.rigid.size() > 0)
     for (std::size_t k = 0; k < w.rigid.size(); ++k)
-      for (auto i = w.rigid.node_begin[k]; i < w.rigid.node_end[k]; ++i) external_work += w.nodes.work[i];
+      for (auto i = w.rigid.node_begin[k]; i < w.rigid.node_end[k]; ++i) external_work.add(w.nodes.work[i]);
   // Prescribed components: v_{n+1/2} is the prescribed velocity at t_n + dt/2; the reaction
   // R = m (v_{n+1/2} - v_{n-1/2}) / dt - f does work on them.
   const auto& c = w.constraints;
@@ -81,8 +81,8 @@ void Energy::run(const StepContext& ctx) {
     const double vold = c.component[k] == 0 ? v.x[i] : v.y[i];
     const double vfree = vold + dt * f * im[i];
     const double req = c.velocity(k, ctx.time + 0.5 * dt);
-    ke += 0.5 * m[i] * vold * (req - vfree);
-    if (has_work && im[i] > 0.0) fv += (m[i] * (req - vold) / dt - f) * vold;
+    ke.add(0.5 * m[i] * vold * (req - vfree));
+    if (has_work && im[i] > 0.0) fv.add((m[i] * (req - vold) / dt - f) * vold);
   }
   // The work consistent with that kinetic energy: KE_{n+1} - KE_n = (f_n + f_{n+1}) / 2 .
   // (x_{n+1} - x_n), so W_n = sum_{k<n} dt (F_k + F_{k+1}) / 2 . v_{k+1/2} for the external and
@@ -90,21 +90,19 @@ void Energy::run(const StepContext& ctx) {
   // (node.work); summation by parts makes the two differ by dt/2 (F_n . v_{n-1/2} - F_0 .
   // v_{-1/2}), a term of order omega dt relative to the work (3 % of it for a suddenly loaded
   // block at 120 steps per period) that is added here.
-  const double edge = 0.5 * dt * fv;
+  const double edge = 0.5 * dt * fv.value();
   if (std::isnan(w.energy.initial_total)) w.energy.work_start = edge;
   double viscous = 0.0;
   if (!w.elements.dissipated.empty()) {
     const auto& d = w.elements.dissipated;
-    viscous = block_sum<1>(d.size(), [&](std::size_t b, std::size_t e) {
-      double s = 0.0;
-      for (std::size_t k = b; k < e; ++k) s += d[k];
-      return std::array<double, 1>{s};
-    })[0];
+    viscous = block_sum<1>(d.size(), [&](std::size_t b, std::size_t e, ExactSums<1>& s) {
+      for (std::size_t k = b; k < e; ++k) s[0].add(d[k]);
+    })[0].value();
   }
   auto& en = w.energy;
-  en.kinetic = ke;
+  en.kinetic = ke.value();
   en.strain = elements_.empty() ? 0.0 : total_strain_energy(w, elements_);
-  en.external_work = external_work + edge - en.work_start;
+  en.external_work = external_work.value() + edge - en.work_start;
   en.viscous = viscous;
   en.contact = w.pairs.size() > 0 ? total_contact_energy(w) : 0.0;
   en.friction = w.contact.friction_dissipated;
