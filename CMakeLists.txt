@@ -13,6 +13,8 @@ endif()
 
 option(GOUGE_NATIVE "Optimise for the building machine (-march=native)" ON)
 option(GOUGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(GOUGE_MPI AUTO CACHE STRING "The distributed engine over MPI (docs/mpi.md): AUTO (where Open MPI is found), ON or OFF")
+set_property(CACHE GOUGE_MPI PROPERTY STRINGS AUTO ON OFF)
 
 find_package(TBB REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -22,6 +24,22 @@ find_package(doctest REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 # Gmsh ships no CMake config on Debian: find its header and library directly.
+# MPI (Debian's libopenmpi-dev and openmpi-bin, which tools/setup installs): optional; the
+# serial build needs none of it.
+set(GOUGE_HAVE_MPI OFF)
+if(NOT GOUGE_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(GOUGE_HAVE_MPI ON)
+    message(STATUS "gouge: MPI found (MPI ${MPI_C_VERSION}, ${MPIEXEC_EXECUTABLE}): the distributed engine and its tests (label mpi) are built")
+  elseif(GOUGE_MPI STREQUAL "ON")
+    message(FATAL_ERROR "gouge: GOUGE_MPI=ON but no MPI was found: install libopenmpi-dev openmpi-bin (tools/setup does) or configure with -DGOUGE_MPI=OFF")
+  else()
+    message(STATUS "gouge: MPI not found: serial build only; the tests of label mpi are skipped (tools/setup installs Open MPI)")
+  endif()
+else()
+  message(STATUS "gouge: GOUGE_MPI=OFF: serial build only; the tests of label mpi are skipped")
+endif()
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(gouge_gmsh INTERFACE)
@@ -61,17 +79,28 @@ target_link_libraries(gouge_systems PUBLIC gouge_physics TBB::tbb)
 # engine: world building, step graph, scenes, meshing, output, CLI.
 file(GLOB_RECURSE GOUGE_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 list(FILTER GOUGE_ENGINE_SOURCES EXCLUDE REGEX "engine/main\\.cpp$")
+# one implementation of engine/parallel/comm.hpp: over MPI, or over one process
+if(GOUGE_HAVE_MPI)
+  list(FILTER GOUGE_ENGINE_SOURCES EXCLUDE REGEX "engine/parallel/comm_serial\\.cpp$")
+else()
+  list(FILTER GOUGE_ENGINE_SOURCES EXCLUDE REGEX "engine/parallel/comm_mpi\\.cpp$")
+endif()
 add_library(gouge_engine STATIC ${GOUGE_ENGINE_SOURCES})
 target_compile_definitions(gouge_engine PUBLIC GOUGE_VERSION="${PROJECT_VERSION}")
 target_include_directories(gouge_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gouge_engine PUBLIC gouge_systems TBB::tbb Eigen3::Eigen spdlog::spdlog
   tomlplusplus::tomlplusplus CLI11::CLI11 gouge_gmsh ${HDF5_C_LIBRARIES})
+if(GOUGE_HAVE_MPI)
+  target_link_libraries(gouge_engine PUBLIC MPI::MPI_C)
+  target_compile_definitions(gouge_engine PUBLIC GOUGE_HAVE_MPI=1)
+endif()
 
 add_executable(gouge engine/main.cpp)
 target_link_libraries(gouge PRIVATE gouge_engine)
 
 enable_testing()
 file(GLOB_RECURSE GOUGE_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+list(FILTER GOUGE_TEST_SOURCES EXCLUDE REGEX "/tests/mpi/")  # programs of their own, run by mpirun
 add_executable(gouge_tests ${GOUGE_TEST_SOURCES})
 target_link_libraries(gouge_tests PRIVATE gouge_engine doctest::doctest)
 target_compile_definitions(gouge_tests PRIVATE
@@ -90,6 +119,26 @@ add_executable(gouge_bench tools/bench/bench_main.cpp)
 target_link_libraries(gouge_bench PRIVATE gouge_engine)
 target_compile_definitions(gouge_bench PRIVATE GOUGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(gouge_tests gouge_bench)
+
+# The distributed engine's tests (label mpi): programs run by mpirun on 1-4 ranks, oversubscribed
+# on a small machine (root may run them: CI runs as root). Without MPI they are reported as
+# skipped, with the reason.
+if(GOUGE_HAVE_MPI)
+  add_executable(gouge_mpi_exact_sum tests/mpi/exact_sum_ranks.cpp)
+  target_link_libraries(gouge_mpi_exact_sum PRIVATE gouge_engine)
+  add_dependencies(gouge_tests gouge_mpi_exact_sum)
+  foreach(np 1 2 3 4)
+    add_test(NAME "mpi: exact sums on ${np} ranks are bitwise the one-process sum"
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                     ${MPIEXEC_PREFLAGS} $<TARGET_FILE:gouge_mpi_exact_sum> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties("mpi: exact sums on ${np} ranks are bitwise the one-process sum" PROPERTIES
+      LABELS mpi TIMEOUT 120 ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+else()
+  add_test(NAME mpi_tests_skipped
+           COMMAND sh -c "echo 'MPI tests skipped: gouge was configured without MPI (GOUGE_MPI=${GOUGE_MPI}; tools/setup installs Open MPI)'; exit 77")
+  set_tests_properties(mpi_tests_skipped PROPERTIES LABELS mpi SKIP_RETURN_CODE 77)
+endif()
 
 # The Python analysis tools' tests, with Debian's system python3 (it has numpy, h5py, matplotlib).
 set(GOUGE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy, scipy, h5py and matplotlib")

@@ -128,6 +128,28 @@ class ExactSum {
 
   const std::array<std::int64_t, kDigits>& digits() const { return digit_; }
 
+  // As kWords integers whose element-wise sum over several accumulators packs their merged sum
+  // (digits after a carry pass, then counts of NaN, +inf and -inf terms): what a distributed
+  // reduction adds (MPI_SUM over int64), for any number of ranks below 2^31.
+  static constexpr int kWords = kDigits + 3;
+  void pack(std::int64_t* out) const {
+    ExactSum a = *this;
+    a.normalize();
+    for (int k = 0; k < kDigits; ++k) out[k] = a.digit_[k];
+    out[kDigits] = nan_ ? 1 : 0;
+    out[kDigits + 1] = pos_inf_ ? 1 : 0;
+    out[kDigits + 2] = neg_inf_ ? 1 : 0;
+  }
+  static ExactSum unpack(const std::int64_t* in) {
+    ExactSum a;
+    for (int k = 0; k < kDigits; ++k) a.digit_[k] = in[k];
+    a.nan_ = in[kDigits] != 0;
+    a.pos_inf_ = in[kDigits + 1] != 0;
+    a.neg_inf_ = in[kDigits + 2] != 0;
+    a.normalize();
+    return a;
+  }
+
  private:
   static constexpr int kCarryEvery = 1 << 30;
   std::array<std::int64_t, kDigits> digit_{};

@@ -119,3 +119,35 @@ TEST_SUITE("components") {
     CHECK(s.value() == 750000.0);
   }
 }
+
+TEST_SUITE("components") {
+  TEST_CASE("exact sums packed as integers merge by element-wise addition") {
+    std::mt19937_64 rng(7);
+    std::lognormal_distribution<double> mag(0.0, 8.0);
+    ExactSum parts[3], whole;
+    for (int i = 0; i < 30000; ++i) {
+      const double x = (rng() & 1 ? 1.0 : -1.0) * mag(rng);
+      parts[i % 3].add(x);
+      whole.add(x);
+    }
+    parts[2].add(std::numeric_limits<double>::infinity());
+    whole.add(std::numeric_limits<double>::infinity());
+    std::int64_t words[3][ExactSum::kWords], total[ExactSum::kWords] = {};
+    for (int k = 0; k < 3; ++k) {
+      parts[k].pack(words[k]);
+      for (int j = 0; j < ExactSum::kWords; ++j) total[j] += words[k][j];
+    }
+    CHECK(ExactSum::unpack(total).value() == whole.value());
+    // and without the infinity: the finite total, bitwise
+    ExactSum finite[2];
+    for (int i = 0; i < 1000; ++i) finite[i % 2].add(std::ldexp(1.0 + i, -i % 90));
+    std::int64_t a[ExactSum::kWords], b[ExactSum::kWords];
+    finite[0].pack(a);
+    finite[1].pack(b);
+    for (int j = 0; j < ExactSum::kWords; ++j) a[j] += b[j];
+    ExactSum merged = finite[0];
+    merged.add(finite[1]);
+    CHECK(same_bits(ExactSum::unpack(a).value(), merged.value()));
+    CHECK(std::isfinite(merged.value()));
+  }
+}
