@@ -140,6 +140,13 @@ else()
   set_tests_properties(mpi_tests_skipped PROPERTIES LABELS mpi SKIP_RETURN_CODE 77)
 endif()
 
+# Cluster sweeps (label slurm): a local single-node Slurm started by the test runs a two-run
+# sweep written by tools/sweep --slurm as a job array (skipped, with the reason, without slurm-wlm).
+add_test(NAME "slurm: a two-run sweep runs to completion as a job array on a local Slurm"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/sweep_job_array.sh ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:gouge>)
+set_tests_properties("slurm: a two-run sweep runs to completion as a job array on a local Slurm" PROPERTIES
+  LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+
 # The Python analysis tools' tests, with Debian's system python3 (it has numpy, h5py, matplotlib).
 set(GOUGE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy, scipy, h5py and matplotlib")
 add_test(NAME python_tools COMMAND ${GOUGE_PYTHON} -m unittest discover -s tools/tests -t .

@@ -108,3 +108,32 @@ class Sweep(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class SlurmScript(Sweep):
+    """tools/sweep --slurm writes one array task per run; --task K runs only the K-th."""
+
+    def test_script_has_one_task_per_run_and_seed(self):
+        job = self.d / "job.sh"
+        p = self.sweep("--seeds", "1,2", "--slurm", str(job), "--slurm-cpus", "3",
+                       "--slurm-option=--partition=long", "--", "--set", "run.threads=1")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        text = job.read_text()
+        self.assertIn("#SBATCH --array=0-3\n", text)  # A, A_s2, B, B_s2
+        self.assertIn("#SBATCH --cpus-per-task=3\n", text)
+        self.assertIn("#SBATCH --partition=long\n", text)
+        self.assertIn("# tasks: 0=A 1=A_s2 2=B 3=B_s2", text)
+        self.assertIn('--task "$SLURM_ARRAY_TASK_ID" -- --set run.threads=1 --threads 3', text)
+        self.assertEqual(self.calls(), [])  # nothing ran
+        self.assertTrue((self.d / "out").is_dir())  # the logs' folder exists before any task
+
+    def test_task_runs_only_its_run(self):
+        p = self.sweep("--seeds", "1,2", "--task", "2")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        calls = self.calls()
+        self.assertEqual(len(calls), 1)
+        self.assertIn(f"-o {self.d / 'out' / 'B'}.h5", calls[0])
+        p = self.sweep("--task", "2")  # two runs only: 0 and 1
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--task 2: the sweep has 2 runs", p.stderr)
+
