@@ -134,6 +134,13 @@ if(GOUGE_HAVE_MPI)
     set_tests_properties("mpi: exact sums on ${np} ranks are bitwise the one-process sum" PROPERTIES
       LABELS mpi TIMEOUT 120 ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
+  foreach(np 2 3)
+    add_test(NAME "mpi: gouge run on ${np} processes is refused once with exit 2 until the distributed engine exists"
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/refuse_launch.sh ${MPIEXEC_EXECUTABLE}
+                     $<TARGET_FILE:gouge> ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/demo.toml ${np})
+    set_tests_properties("mpi: gouge run on ${np} processes is refused once with exit 2 until the distributed engine exists" PROPERTIES
+      LABELS mpi TIMEOUT 120 ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
 else()
   add_test(NAME mpi_tests_skipped
            COMMAND sh -c "echo 'MPI tests skipped: gouge was configured without MPI (GOUGE_MPI=${GOUGE_MPI}; tools/setup installs Open MPI)'; exit 77")

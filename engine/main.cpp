@@ -30,6 +30,7 @@
 #include "engine/checkpoint/checkpoint.hpp"
 #include "engine/errors.hpp"
 #include "engine/input_file.hpp"
+#include "engine/parallel/comm.hpp"
 #include "engine/scene/key_docs.hpp"
 #include "engine/scene/presets.hpp"
 #include "engine/scene/scene_spec.hpp"
@@ -549,6 +550,19 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   std::set_terminate(on_terminate);
   try {
+    // Several processes (mpirun, srun): the distributed engine is not built yet (issue 18,
+    // docs/mpi.md), and N copies of one run would each write the same results file. Refused
+    // before anything is read or written, reported once (by rank 0), exit 2 on every rank.
+    gouge::parallel::Comm comm(argc, argv);
+    if (comm.size() > 1) {
+      if (comm.root())
+        spdlog::error("started as {} processes (an MPI launch): gouge does not distribute a run "
+                      "across processes yet (docs/mpi.md); run one process and give it cores "
+                      "with --threads; for many runs at once, see tools/sweep --slurm",
+                      comm.size());
+      comm.barrier();
+      return 2;
+    }
     return run_main(argc, argv);
   } catch (const std::bad_alloc&) {
     spdlog::critical("out of memory (a scene too large for this machine? see run.max_elements)");

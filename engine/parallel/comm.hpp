@@ -16,8 +16,11 @@ bool built_with_mpi();
 
 class Comm {
  public:
-  // Joins the run's processes (MPI_Init when built with MPI; a lone process otherwise, or when
-  // the executable was not started by an MPI launcher). Finalises on destruction.
+  // Joins the run's processes: MPI_Init when built with MPI and started by an MPI launcher (its
+  // environment says so: OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK), so that a plain start
+  // costs nothing. Built without MPI, rank and size are read from that environment (a lone
+  // process that knows it has siblings, to refuse a launch it cannot serve). Finalises on
+  // destruction.
   Comm(int& argc, char**& argv);
   ~Comm();
   Comm(const Comm&) = delete;

@@ -9,12 +9,14 @@
 #include <vector>
 
 #include "engine/parallel/comm.hpp"
+#include "engine/parallel/launch_env.hpp"
 
 namespace gouge::parallel {
 
 bool built_with_mpi() { return true; }
 
 Comm::Comm(int& argc, char**& argv) {
+  if (!launch_env().launched) return;  // a plain start: one process, no MPI_Init
   int ready = 0;
   MPI_Initialized(&ready);
   if (!ready) {
