@@ -154,6 +154,10 @@ add_test(NAME "slurm: a two-run sweep runs to completion as a job array on a loc
 set_tests_properties("slurm: a two-run sweep runs to completion as a job array on a local Slurm" PROPERTIES
   LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 
+add_test(NAME "a process of a Slurm step of two tasks is refused with exit 2 and said once"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/refuse_step.sh $<TARGET_FILE:gouge> ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/demo.toml)
+set_tests_properties("a process of a Slurm step of two tasks is refused with exit 2 and said once" PROPERTIES LABELS bad_input TIMEOUT 120)
+
 # The Python analysis tools' tests, with Debian's system python3 (it has numpy, h5py, matplotlib).
 set(GOUGE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with numpy, scipy, h5py and matplotlib")
 add_test(NAME python_tools COMMAND ${GOUGE_PYTHON} -m unittest discover -s tools/tests -t .

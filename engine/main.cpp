@@ -556,7 +556,7 @@ int main(int argc, char** argv) {
     gouge::parallel::Comm comm(argc, argv);
     if (comm.size() > 1) {
       if (comm.root())
-        spdlog::error("started as {} processes (an MPI launch): gouge does not distribute a run "
+        spdlog::error("started as {} processes (an MPI launch or a Slurm step): gouge does not distribute a run "
                       "across processes yet (docs/mpi.md); run one process and give it cores "
                       "with --threads; for many runs at once, see tools/sweep --slurm",
                       comm.size());

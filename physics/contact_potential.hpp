@@ -347,7 +347,8 @@ inline void contactor_pass(const Tri& c, const double (*wc)[3], P2 ct, std::uint
     const P2 a = c.p[ka], b = c.p[kb];
     const bool flagged = (mask >> k) & 1u;
     // Both ends outside one side of t: the edge misses t (integrate_segment would find that
-    // after its divisions; this is the same verdict, exactly: see the clip's cases).
+    // after its divisions; for finite coordinates this is the same verdict, exactly: see the
+    // clip's cases).
     bool inside = !(a.x == b.x && a.y == b.y) &&
                   !((wc[ka][0] < 0.0 && wc[kb][0] < 0.0) || (wc[ka][1] < 0.0 && wc[kb][1] < 0.0) ||
                     (wc[ka][2] < 0.0 && wc[kb][2] < 0.0));
@@ -534,7 +535,7 @@ inline PairResult pair_forces_impl(const PairInput& in, PairState* state) {
 // Not inlined: the frictionless system and pair_forces with mu = 0 then run the same machine
 // code, so they agree bit for bit (inlined, the compiler may fuse multiply-adds differently in
 // each caller; tests/effects checks the equality).
-[[gnu::noinline]] inline PairResult pair_forces_frictionless(const PairInput& in) {
+[[gnu::noipa]] inline PairResult pair_forces_frictionless(const PairInput& in) {
   return detail::pair_forces_impl<false>(in, nullptr);
 }
 
@@ -543,7 +544,8 @@ inline PairResult pair_forces_impl(const PairInput& in, PairState* state) {
 // Not inlined either, for the same reason: inlined, its rounding (which products GCC fuses
 // into multiply-adds) could change with any edit of the code around a caller; out of line it
 // is one machine code for every caller (a call costs a few ns of the kernel's few hundred).
-[[gnu::noinline]] inline PairResult pair_forces(const PairInput& in, PairState& state) {
+// noipa rather than noinline: GCC may otherwise make specialised clones for some callers.
+[[gnu::noipa]] inline PairResult pair_forces(const PairInput& in, PairState& state) {
   if (in.mu > 0.0 && in.tangential_stiffness > 0.0)
     return detail::pair_forces_impl<true>(in, &state);
   for (int k = 0; k < 6; ++k) state.slip[k] = state.length[k] = 0.0;

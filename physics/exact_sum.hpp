@@ -129,8 +129,9 @@ class ExactSum {
   const std::array<std::int64_t, kDigits>& digits() const { return digit_; }
 
   // As kWords integers whose element-wise sum over several accumulators packs their merged sum
-  // (digits after a carry pass, then counts of NaN, +inf and -inf terms): what a distributed
-  // reduction adds (MPI_SUM over int64), for any number of ranks below 2^31.
+  // (digits after a carry pass, then 0/1 flags for NaN, +inf and -inf terms, which summed count
+  // the accumulators that had one): what a distributed reduction adds (MPI_SUM over int64), for
+  // any number of ranks below 2^31.
   static constexpr int kWords = kDigits + 3;
   void pack(std::int64_t* out) const {
     ExactSum a = *this;

@@ -17,10 +17,10 @@ bool built_with_mpi();
 class Comm {
  public:
   // Joins the run's processes: MPI_Init when built with MPI and started by an MPI launcher (its
-  // environment says so: OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK), so that a plain start
-  // costs nothing. Built without MPI, rank and size are read from that environment (a lone
-  // process that knows it has siblings, to refuse a launch it cannot serve). Finalises on
-  // destruction.
+  // environment says so: engine/parallel/launch_env.hpp), so that a plain start costs nothing.
+  // Otherwise (built without MPI, or a Slurm step without PMI) rank and size are what the
+  // environment says: a lone process that knows it has siblings, to refuse a launch it cannot
+  // serve (reductions then see only this process). Finalises on destruction.
   Comm(int& argc, char**& argv);
   ~Comm();
   Comm(const Comm&) = delete;
@@ -42,6 +42,7 @@ class Comm {
  private:
   int rank_ = 0, size_ = 1;
   bool initialised_ = false;  // this Comm called MPI_Init (and so calls MPI_Finalize)
+  bool active_ = false;       // MPI is initialised: the collectives below talk to the peers
 };
 
 }  // namespace gouge::parallel

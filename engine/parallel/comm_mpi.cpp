@@ -16,13 +16,19 @@ namespace gouge::parallel {
 bool built_with_mpi() { return true; }
 
 Comm::Comm(int& argc, char**& argv) {
-  if (!launch_env().launched) return;  // a plain start: one process, no MPI_Init
+  const LaunchEnv env = launch_env();
+  if (!env.mpi) {  // a plain start (one process, no MPI_Init), or a step of processes that
+    rank_ = env.rank;  // cannot find each other (srun without PMI): what the step says
+    size_ = env.size;
+    return;
+  }
   int ready = 0;
   MPI_Initialized(&ready);
   if (!ready) {
     MPI_Init(&argc, &argv);
     initialised_ = true;
   }
+  active_ = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
@@ -34,7 +40,7 @@ Comm::~Comm() {
 }
 
 void Comm::sum(std::span<ExactSum> sums) const {
-  if (size_ == 1 || sums.empty()) return;
+  if (!active_ || size_ == 1 || sums.empty()) return;
   // Each accumulator as ExactSum::kWords integers: their sum over the ranks is the merged
   // accumulator (integer addition: the same on every rank, in any order).
   constexpr int w = ExactSum::kWords;
@@ -46,18 +52,18 @@ void Comm::sum(std::span<ExactSum> sums) const {
 }
 
 double Comm::max(double v) const {
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  if (active_ && size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   return v;
 }
 
 bool Comm::any(bool v) const {
   int x = v ? 1 : 0;
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+  if (active_ && size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
   return x != 0;
 }
 
 void Comm::barrier() const {
-  if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
+  if (active_ && size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
 }
 
 }  // namespace gouge::parallel

@@ -113,10 +113,17 @@ TEST_SUITE("components") {
     CHECK(std::isnan(exact_of({1.0, std::numeric_limits<double>::quiet_NaN()})));
     CHECK(std::isnan(exact_of({std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()})));
     CHECK(exact_of({std::numeric_limits<double>::infinity(), 1.0}) == std::numeric_limits<double>::infinity());
-    // many terms: carries across the automatic normalisation stay exact
-    ExactSum s;
-    for (int i = 0; i < 3'000'000; ++i) s.add(i % 2 ? 0.75 : -0.25);
+    // many terms, with carry passes in between (normalize(), which add() also runs every 2^30
+    // terms), stay exact
+    ExactSum s, t;
+    for (int i = 0; i < 3'000'000; ++i) {
+      s.add(i % 2 ? 0.75 : -0.25);
+      t.add(i % 2 ? 0.75 : -0.25);
+      if (i % 1000 == 999) t.normalize();
+    }
     CHECK(s.value() == 750000.0);
+    CHECK(t.value() == 750000.0);
+    CHECK(s.digits() != t.digits());  // s carried nothing yet: a different, equivalent layout
   }
 }
 
@@ -151,3 +158,32 @@ TEST_SUITE("components") {
     CHECK(std::isfinite(merged.value()));
   }
 }
+
+TEST_SUITE("components") {
+  TEST_CASE("exact sum of two doubles is the IEEE sum over the whole range of exponents") {
+    // a + b in IEEE arithmetic is the correctly rounded exact sum: a complete oracle for two
+    // terms, here over random bit patterns (every exponent, subnormals, both signs).
+    std::mt19937_64 rng(99);
+    long checked = 0;
+    for (int i = 0; i < 200000; ++i) {
+      double a = std::bit_cast<double>(rng()), b = std::bit_cast<double>(rng());
+      if (i % 4 == 1) b = -a * (1.0 + std::ldexp(static_cast<double>(rng() % 1024), -52));  // cancel
+      if (i % 4 == 2) b = std::ldexp(a, -static_cast<int>(rng() % 60));                     // near
+      if (!std::isfinite(a) || !std::isfinite(b)) continue;
+      ExactSum s;
+      s.add(a);
+      s.add(b);
+      const double want = a + b;
+      if (!std::isfinite(want)) {
+        CHECK(s.value() == want);  // overflow to the same infinity
+      } else if (want == 0.0) {
+        CHECK(s.value() == 0.0);  // (exact sums give +0.0 for an exact zero)
+      } else {
+        CHECK(same_bits(s.value(), want));
+      }
+      ++checked;
+    }
+    CHECK(checked > 150000);
+  }
+}
+

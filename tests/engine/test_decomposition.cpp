@@ -32,7 +32,6 @@ TEST_SUITE("engine") {
       CHECK(std::is_sorted(strips.cuts.begin(), strips.cuts.end()));
       std::vector<int> owners(w.nodes.size(), 0);
       const auto& fc = w.nodes.channel(ForceChannel::Contact);
-      const auto& csr = w.pairs.node_slots;
       long missing_elements = 0, missing_pairs = 0, missing_nodes = 0, force_mismatch = 0;
       for (int r = 0; r < ranks; ++r) {
         const parallel::RankSets s = parallel::rank_sets(w, strips, r);
@@ -68,19 +67,22 @@ TEST_SUITE("engine") {
             for (auto e : {w.pairs.a[p], w.pairs.b[p]})
               for (auto i : nodes_of(static_cast<std::size_t>(e))) missing_nodes += held[static_cast<std::size_t>(i)] ? 0 : 1;
         }
-        // Each owned node's contact force from this rank's pairs only, slots in row order: the
-        // one-process force, bit for bit.
+        // Each owned node's contact force formed from this rank's own list of pairs (in its
+        // order, slots k = 0..5 of each), as the rank would: the one-process force, bit for bit.
+        std::vector<double> fx(w.nodes.size(), 0.0), fy(w.nodes.size(), 0.0);
+        for (auto p : s.pairs)
+          for (int k = 0; k < 6; ++k) {
+            const auto e = static_cast<std::size_t>(k < 3 ? w.pairs.a[static_cast<std::size_t>(p)] : w.pairs.b[static_cast<std::size_t>(p)]);
+            const auto n = static_cast<std::size_t>(w.elements.node[static_cast<std::size_t>(k % 3)][e]);
+            if (!own[n]) continue;
+            const auto slot = 6 * static_cast<std::size_t>(p) + static_cast<std::size_t>(k);
+            fx[n] += w.pairs.slot_fx[slot];
+            fy[n] += w.pairs.slot_fy[slot];
+          }
         for (auto i : s.owned) {
           const auto n = static_cast<std::size_t>(i);
-          double fx = 0.0, fy = 0.0;
-          for (auto q = csr.offset[n]; q < csr.offset[n + 1]; ++q) {
-            const auto slot = static_cast<std::size_t>(csr.slot[static_cast<std::size_t>(q)]);
-            if (!pair_in[slot / 6]) continue;
-            fx += w.pairs.slot_fx[slot];
-            fy += w.pairs.slot_fy[slot];
-          }
-          if (std::bit_cast<std::uint64_t>(fx) != std::bit_cast<std::uint64_t>(fc.x[n]) ||
-              std::bit_cast<std::uint64_t>(fy) != std::bit_cast<std::uint64_t>(fc.y[n]))
+          if (std::bit_cast<std::uint64_t>(fx[n]) != std::bit_cast<std::uint64_t>(fc.x[n]) ||
+              std::bit_cast<std::uint64_t>(fy[n]) != std::bit_cast<std::uint64_t>(fc.y[n]))
             ++force_mismatch;
         }
       }

@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
   // max and any
   if (comm.max(static_cast<double>(r)) != static_cast<double>(n - 1)) bad = true;
   if (!comm.any(r == n - 1) || comm.any(false)) bad = true;
+  // With several ranks the plain alternative must have differed somewhere (else this test
+  // would not tell exact sums from plain ones).
+  if (n > 1 && plain_differs == 0) bad = true;
   bad = comm.any(bad);
   if (comm.root())
     std::printf("%d rank(s): %ld sums, exact %s; plain per-rank sums differed from the one-process "

@@ -47,4 +47,10 @@ grep -q 'fault.normal_load="20 kPa"' "$work"/out/slurm-*_0.log || { echo "FAIL: 
 rm -f "$work"/out/slurm-*.log
 timeout 300 sbatch --wait "$work/job.sh" > /dev/null
 [[ $(grep -l 'skipped (finished)' "$work"/out/slurm-*.log | wc -l) -eq 2 ]] || { echo "FAIL: a finished run was not skipped"; check_logs; exit 1; }
+# srun of several tasks (no PMI: MpiDefault=none) is refused once, nothing written.
+rc=0
+timeout 120 srun -n 2 "$gouge" run "$src/scenarios/demo.toml" -o "$work/srun.h5" > "$work/srun.txt" 2>&1 || rc=$?
+[[ $rc -eq 2 ]] || { echo "FAIL: srun -n 2 gouge run exited $rc, not 2"; cat "$work/srun.txt"; exit 1; }
+[[ $(grep -c "started as 2 processes" "$work/srun.txt") -eq 1 ]] || { echo "FAIL: srun message not once"; cat "$work/srun.txt"; exit 1; }
+[[ ! -e "$work/srun.h5" ]] || { echo "FAIL: srun -n 2 wrote a results file"; exit 1; }
 echo "slurm: a two-run sweep ran to completion as a job array on a local single-node Slurm, and skipped its finished runs when submitted again"

@@ -101,4 +101,37 @@ TEST_SUITE("contact") {
     CHECK(c.kernel_pairs >= t.forced);
     CHECK(c.skipped_pairs + c.kernel_pairs <= c.pair_steps);
   }
+
+  TEST_CASE("contact force gathers bitwise the whole CSR row with friction") {
+    // The demo as it is (friction on: pairs with state skip the separation test, the state goes
+    // through the kernel as one block). (A restored force after a restart is covered by the
+    // checkpoint tests: a resumed run is bitwise the uninterrupted one.)
+    auto sim = test::load_sim("demo.toml");
+    auto gather_ok = [](const World& w) {
+      const auto& fc = w.nodes.channel(ForceChannel::Contact);
+      const auto& csr = w.pairs.node_slots;
+      long bad = 0;
+      for (std::size_t i = 0; i + 1 < csr.offset.size() && i < w.nodes.size(); ++i) {
+        const auto [gx, gy] = gather_slots(csr, w.pairs.slot_fx.data(), w.pairs.slot_fy.data(), i);
+        if (std::bit_cast<std::uint64_t>(gx) != std::bit_cast<std::uint64_t>(fc.x[i]) ||
+            std::bit_cast<std::uint64_t>(gy) != std::bit_cast<std::uint64_t>(fc.y[i]))
+          ++bad;
+      }
+      return bad;
+    };
+    long bad = 0, with_state = 0;
+    for (int n = 0; n < 2000; ++n) {
+      sim->step();
+      bad += gather_ok(sim->world());
+    }
+    for (const auto& st : sim->world().pairs.slip)
+      for (double v : st)
+        if (v != 0.0) {
+          ++with_state;
+          break;
+        }
+    CHECK(bad == 0);
+    CHECK(with_state > 10);  // friction state was there to be carried
+  }
 }
+

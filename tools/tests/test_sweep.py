@@ -33,7 +33,9 @@ else:
 """
 
 
-class Sweep(unittest.TestCase):
+class SweepFixture:
+    """A scratch folder with a runs table and a stand-in engine."""
+
     def setUp(self):
         self.dir = tempfile.TemporaryDirectory()
         self.addCleanup(self.dir.cleanup)
@@ -53,6 +55,8 @@ class Sweep(unittest.TestCase):
         p = self.d / "calls.txt"
         return p.read_text().splitlines() if p.exists() else []
 
+
+class Sweep(SweepFixture, unittest.TestCase):
     def test_seeds_name_the_files_and_set_the_seed(self):
         p = self.sweep("--only", "B", "--seeds", "1,2,3", "--", "--set", "run.threads=1")
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -106,11 +110,9 @@ class Sweep(unittest.TestCase):
         self.assertEqual(len(self.calls()), 2)
 
 
-if __name__ == "__main__":
-    unittest.main()
 
 
-class SlurmScript(Sweep):
+class SlurmScript(SweepFixture, unittest.TestCase):
     """tools/sweep --slurm writes one array task per run; --task K runs only the K-th."""
 
     def test_script_has_one_task_per_run_and_seed(self):
@@ -137,3 +139,18 @@ class SlurmScript(Sweep):
         self.assertEqual(p.returncode, 2)
         self.assertIn("--task 2: the sweep has 2 runs", p.stderr)
 
+    def test_force_is_not_passed_to_the_tasks_and_dry_run_writes_nothing(self):
+        job = self.d / "job.sh"
+        p = self.sweep("--force", "--slurm", str(job))
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotIn("--force", job.read_text())  # a resubmitted task must not redo finished runs
+        self.assertIn("--force is not passed", p.stdout)
+        other = self.d / "dry.sh"
+        p = self.sweep("--dry-run", "--slurm", str(other))
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertFalse(other.exists())
+        self.assertIn("#SBATCH --array=0-1", p.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()
