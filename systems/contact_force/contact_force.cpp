@@ -15,7 +15,6 @@
 #include <tbb/parallel_for.h>
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_reduce.h>
 
 #include <cmath>
 #include <cstddef>
@@ -23,7 +22,6 @@
 #include <limits>
 #include <type_traits>
 
-#include "physics/block_reduce.hpp"
 #include "physics/contact_potential.hpp"
 #include "physics/exact_sum.hpp"
 #include "physics/gather.hpp"

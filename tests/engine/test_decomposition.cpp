@@ -95,7 +95,7 @@ TEST_SUITE("engine") {
       const double mean = std::accumulate(work.begin(), work.end(), 0.0) / ranks;
       const double worst = *std::max_element(work.begin(), work.end());
       MESSAGE(ranks << " ranks: work per rank max / mean " << worst / mean);
-      CHECK(worst / mean < 1.15);
+      CHECK(worst / mean < 1.10);  // measured 1.00-1.06
     }
   }
 }
